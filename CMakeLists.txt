@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.22)
+project(motiongen VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only C++20 toolkit for learned and optimized manipulator motion generation")
+
+# Top-level build or add_subdirectory(): tests, examples and benchmarks are on by default only at
+# the top level, so a downstream project that adds motiongen as a subdirectory gets the targets only.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(MOTIONGEN_TOP_LEVEL ON)
+else()
+  set(MOTIONGEN_TOP_LEVEL OFF)
+endif()
+
+option(MOTIONGEN_BUILD_TESTS "Build the GoogleTest suites" ${MOTIONGEN_TOP_LEVEL})
+option(MOTIONGEN_BUILD_EXAMPLES "Build the example binaries" ${MOTIONGEN_TOP_LEVEL})
+option(MOTIONGEN_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${MOTIONGEN_TOP_LEVEL})
+option(MOTIONGEN_NATIVE "Add -march=native to project targets (never to the exported interface)" ON)
+option(MOTIONGEN_SANITIZE "Build project targets with ASan + UBSan" OFF)
+option(MOTIONGEN_INSTALL "Generate install rules" ${MOTIONGEN_TOP_LEVEL})
+option(MOTIONGEN_WITH_URDF "Fail if urdfdom (component motiongen::urdf) is missing" OFF)
+set(MOTIONGEN_DATA_DIR "$ENV{MOTIONGEN_DATA_DIR}" CACHE PATH
+    "Folder with the public system-identification datasets (shared/data); empty skips those tests")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+include(MotiongenDependencies)
+
+# ---- Exported interface targets --------------------------------------------------------------
+# motiongen::motiongen needs Eigen only; each component links one optional dependency.
+add_library(motiongen INTERFACE)
+add_library(motiongen::motiongen ALIAS motiongen)
+target_include_directories(motiongen INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(motiongen INTERFACE cxx_std_20)
+target_link_libraries(motiongen INTERFACE Eigen3::Eigen)
+set(MOTIONGEN_EXPORTED_TARGETS motiongen)
+set(MOTIONGEN_AVAILABLE_COMPONENTS "")
+
+if(MOTIONGEN_HAVE_URDF)
+  add_library(motiongen_urdf INTERFACE)
+  add_library(motiongen::urdf ALIAS motiongen_urdf)
+  set_target_properties(motiongen_urdf PROPERTIES EXPORT_NAME urdf)
+  target_link_libraries(motiongen_urdf INTERFACE motiongen urdfdom::urdfdom_model)
+  list(APPEND MOTIONGEN_EXPORTED_TARGETS motiongen_urdf)
+  list(APPEND MOTIONGEN_AVAILABLE_COMPONENTS urdf)
+endif()
+
+# ---- Options for project targets only (tests, examples, benchmarks) ---------------------------
+add_library(motiongen_project_options INTERFACE)
+target_compile_options(motiongen_project_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
+if(MOTIONGEN_NATIVE)
+  # Debian's KDL, FCL and OMPL are built for 16-byte Eigen alignment: every native-built target
+  # must agree with them, or objects crossing the library boundary are misaligned (segfault).
+  target_compile_options(motiongen_project_options INTERFACE -march=native)
+  target_compile_definitions(motiongen_project_options INTERFACE EIGEN_MAX_ALIGN_BYTES=16)
+  # GCC 12 raises false positives inside its AVX-512 headers: keep them visible, not fatal.
+  target_compile_options(motiongen_project_options INTERFACE
+    -Wno-error=array-bounds -Wno-error=maybe-uninitialized -Wno-error=stringop-overflow)
+endif()
+if(MOTIONGEN_SANITIZE)
+  target_compile_options(motiongen_project_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g1)
+  target_link_options(motiongen_project_options INTERFACE -fsanitize=address,undefined)
+  # -O1 turns on flow analysis whose false positives GCC 12 reports under ASan.
+  target_compile_options(motiongen_project_options INTERFACE -Wno-error=maybe-uninitialized)
+endif()
+
+if(MOTIONGEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MOTIONGEN_BUILD_EXAMPLES)
+  if(MOTIONGEN_BUILD_TESTS)
+    enable_testing()
+  endif()
+  add_subdirectory(examples)
+endif()
+if(MOTIONGEN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+if(MOTIONGEN_INSTALL)
+  include(MotiongenInstall)
+endif()

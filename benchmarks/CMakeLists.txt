@@ -1,0 +1,15 @@
+# Google Benchmark microbenchmarks, bench_<module>_<thing>.cpp, one binary each.
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl QUIET)  # peer for kinematics and dynamics benchmarks (never in headers)
+
+function(motiongen_add_benchmark NAME)
+  cmake_parse_arguments(ARG "PLAIN" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${NAME} ${ARG_SOURCES})
+  target_link_libraries(${NAME} PRIVATE motiongen motiongen_project_options ${ARG_LIBS})
+  if(NOT ARG_PLAIN)
+    target_link_libraries(${NAME} PRIVATE benchmark::benchmark)
+  endif()
+  target_compile_definitions(${NAME} PRIVATE MOTIONGEN_MODELS_DIR="${PROJECT_SOURCE_DIR}/examples/models")
+endfunction()
+
+# ---- benchmarks (each block owned by one module) ----

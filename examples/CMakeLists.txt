@@ -1,0 +1,18 @@
+# Example binaries: one per experiment. Each is registered with ctest as "<name>.smoke"
+# (label `example`), which runs it with --smoke and checks its summary.json.
+set(MOTIONGEN_EXAMPLE_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models)
+
+function(motiongen_add_example NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;SMOKE_ARGS" ${ARGN})
+  add_executable(${NAME} ${ARG_SOURCES})
+  target_include_directories(${NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${NAME} PRIVATE motiongen motiongen_project_options ${ARG_LIBS})
+  target_compile_definitions(${NAME} PRIVATE MOTIONGEN_MODELS_DIR="${MOTIONGEN_EXAMPLE_MODELS_DIR}")
+  if(MOTIONGEN_BUILD_TESTS)
+    add_test(NAME ${NAME}.smoke
+             COMMAND ${NAME} --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/${NAME} ${ARG_SMOKE_ARGS})
+    set_tests_properties(${NAME}.smoke PROPERTIES LABELS example TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endif()
+endfunction()
+
+# ---- examples (each block owned by one module) ----

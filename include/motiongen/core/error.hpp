@@ -1,0 +1,79 @@
+// motiongen::Error and the always-on argument checks used at every public entry point.
+//
+// Checks are not asserts: they run in every build type, and their message names what is wrong
+// (both sizes, or the bad value and where it is), so that a wrong call fails at the call site
+// with a sentence a user can act on (DESIGN.md, "Conventions").
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+namespace motiongen {
+
+/// The one exception type motiongen throws for bad input, unreadable files and broken invariants.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+
+template <class... Parts>
+std::string concat(const Parts&... parts) {
+  std::ostringstream os;
+  os.precision(17);
+  (os << ... << parts);
+  return os.str();
+}
+
+}  // namespace detail
+
+/// Throws Error built from the streamed parts, e.g. `fail("joint '", name, "' not found")`.
+template <class... Parts>
+[[noreturn]] void fail(const Parts&... parts) {
+  throw Error(detail::concat(parts...));
+}
+
+/// Throws Error(message parts) unless `condition` holds.
+template <class... Parts>
+void check(bool condition, const Parts&... parts) {
+  if (!condition) fail(parts...);
+}
+
+/// Checks a size: "<what>: expected size 7, got 6".
+inline void check_size(Eigen::Index got, Eigen::Index expected, std::string_view what) {
+  if (got != expected) fail(what, ": expected size ", expected, ", got ", got);
+}
+
+/// Checks a matrix shape: "<what>: expected 6x7, got 6x6".
+inline void check_shape(Eigen::Index rows, Eigen::Index cols, Eigen::Index expected_rows,
+                        Eigen::Index expected_cols, std::string_view what) {
+  if (rows != expected_rows || cols != expected_cols)
+    fail(what, ": expected ", expected_rows, "x", expected_cols, ", got ", rows, "x", cols);
+}
+
+/// Checks that every entry is finite: "<what>: entry 3 is nan".
+template <class Derived>
+void check_finite(const Eigen::DenseBase<Derived>& x, std::string_view what) {
+  for (Eigen::Index j = 0; j < x.cols(); ++j)
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      if (!std::isfinite(static_cast<double>(x(i, j)))) {
+        if (x.cols() == 1)
+          fail(what, ": entry ", i, " is ", static_cast<double>(x(i, j)));
+        fail(what, ": entry (", i, ", ", j, ") is ", static_cast<double>(x(i, j)));
+      }
+}
+
+/// Checks a scalar: "<what> must be positive and finite, got -1".
+template <class S>
+void check_positive(S value, std::string_view what) {
+  if (!(value > S(0)) || !std::isfinite(static_cast<double>(value)))
+    fail(what, " must be positive and finite, got ", static_cast<double>(value));
+}
+
+}  // namespace motiongen
