@@ -13,3 +13,15 @@ function(motiongen_add_benchmark NAME)
 endfunction()
 
 # ---- benchmarks (each block owned by one module) ----
+
+# ---- nn (learning core) ----
+motiongen_add_benchmark(bench_nn_core SOURCES bench_nn_core.cpp)
+# ---- end nn ----
+
+# ---- kinematics ----
+if(TARGET motiongen_urdf AND orocos_kdl_FOUND)
+  motiongen_add_benchmark(bench_kinematics_fk SOURCES bench_kinematics_fk.cpp
+                          LIBS motiongen_urdf ${orocos_kdl_LIBRARIES})
+  target_include_directories(bench_kinematics_fk PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+endif()
+# ---- end kinematics ----

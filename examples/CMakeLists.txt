@@ -16,3 +16,16 @@ function(motiongen_add_example NAME)
 endfunction()
 
 # ---- examples (each block owned by one module) ----
+find_package(nlohmann_json 3 REQUIRED)
+
+# ---- kinematics ----
+if(TARGET motiongen_urdf)
+  motiongen_add_example(models_kinematics SOURCES models_kinematics.cpp
+                        LIBS motiongen_urdf nlohmann_json::nlohmann_json)
+endif()
+# ---- end kinematics ----
+
+# ---- nn (learning core) ----
+motiongen_add_example(sysid_benchmarks SOURCES sysid_benchmarks.cpp LIBS nlohmann_json::nlohmann_json
+                      SMOKE_ARGS --data ${MOTIONGEN_DATA_DIR})
+# ---- end nn ----

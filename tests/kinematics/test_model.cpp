@@ -306,3 +306,18 @@ TEST(ModelBuilder, PayloadCombinesMassCentreAndInertia) {
   EXPECT_THAT([&] { ModelBuilder<double>(model).add_payload("tool", -1.0, c2); },
               testing::ThrowsMessage<Error>(HasSubstr("must be positive")));
 }
+
+TEST(ModelBuilder, ChainModelKeepsTheKinematicsOfThePath) {
+  const auto full = test::branching_tree();
+  const auto arm = chain_model(full, "a", "tool");
+  EXPECT_EQ(arm.num_links(), 4);  // a, b, c, tool
+  ASSERT_EQ(arm.nq(), 2);         // jb, jc (ja is above the new root)
+  EXPECT_TRUE(arm.has_frame("tool_tip"));
+  EXPECT_FALSE(arm.has_frame("g_point"));
+  Data<double> df(full), da(arm);
+  forward_kinematics(full, df, Eigen::Vector4d(0.0, 0.5, 0.1, 0.0));
+  forward_kinematics(arm, da, Eigen::Vector2d(0.5, 0.1));
+  const Pose<double> X_a_tip = df.X_W_link[full.link_index("a")].inverse() * df.X_W_frame[full.frame_index("tool_tip")];
+  EXPECT_LT((da.X_W_frame[arm.frame_index("tool_tip")].p - X_a_tip.p).norm(), 1e-14);
+  EXPECT_THAT([&] { (void)chain_model(full, "e", "g"); }, testing::ThrowsMessage<Error>(HasSubstr("driven by 'je'")));
+}

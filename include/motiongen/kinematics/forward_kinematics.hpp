@@ -33,40 +33,43 @@ void forward_kinematics(const Model<S>& model, Data<S>& data, const Eigen::Matri
   data.q = q;
   check_finite(data.q, "forward_kinematics: q");
   const int n = model.num_links();
-  data.X_W_link[0] = Pose<S>{};
-  data.axis_W[0].setZero();
+  const KinematicStep<S>* steps = model.steps().data();
+  Pose<S>* X_W = data.X_W_link.data();
+  Vector3<S>* axis_W = data.axis_W.data();
+  S* values = data.joint_value.data();
+  X_W[0] = Pose<S>{};
+  axis_W[0].setZero();
   for (int i = 1; i < n; ++i) {
-    const Joint<S>& j = model.joint(i);
-    const Pose<S>& X_W_p = data.X_W_link[static_cast<std::size_t>(model.parent(i))];
-    Pose<S>& X = data.X_W_link[static_cast<std::size_t>(i)];
-    X.R.noalias() = X_W_p.R * j.origin.R;
-    X.p.noalias() = X_W_p.R * j.origin.p;
+    const KinematicStep<S>& st = steps[i];
+    const Pose<S>& X_W_p = X_W[st.parent];
+    Pose<S>& X = X_W[i];
+    X.R.noalias() = X_W_p.R * st.R_origin;
+    X.p.noalias() = X_W_p.R * st.p_origin;
     X.p += X_W_p.p;
-    const int qi = model.q_index(i);
-    if (qi < 0) {
-      data.joint_value[static_cast<std::size_t>(i)] = S(0);
-      data.axis_W[static_cast<std::size_t>(i)].setZero();
+    if (st.q_index < 0) {
+      values[i] = S(0);
+      axis_W[i].setZero();
       continue;
     }
-    const S v = model.multiplier(i) * data.q(qi) + model.offset(i);
-    data.joint_value[static_cast<std::size_t>(i)] = v;
-    Vector3<S>& a_W = data.axis_W[static_cast<std::size_t>(i)];
-    a_W.noalias() = X.R * j.axis;
-    if (j.type == JointType::kPrismatic) {
+    const S v = st.multiplier * data.q(st.q_index) + st.offset;
+    values[i] = v;
+    Vector3<S>& a_W = axis_W[i];
+    a_W.noalias() = X.R * st.axis;
+    if (st.prismatic) {
       X.p += v * a_W;
       continue;
     }
     const S c = std::cos(v), s = std::sin(v);
-    const int kind = model.axis_kind(i);
-    if (kind < 3) {
-      detail::rotate_about_coordinate_axis(X.R, kind, c, s);
+    if (st.axis_kind < 3) {
+      detail::rotate_about_coordinate_axis(X.R, st.axis_kind, c, s);
     } else {
       // Rodrigues: Rot(a, v) = c I + s [a]x + (1 - c) a aᵀ.
-      const Vector3<S>& a = j.axis;
+      const Vector3<S>& a = st.axis;
+      const S t = S(1) - c;
       Matrix3<S> Ra;
-      Ra << c + a.x() * a.x() * (1 - c), a.x() * a.y() * (1 - c) - a.z() * s, a.x() * a.z() * (1 - c) + a.y() * s,
-          a.y() * a.x() * (1 - c) + a.z() * s, c + a.y() * a.y() * (1 - c), a.y() * a.z() * (1 - c) - a.x() * s,
-          a.z() * a.x() * (1 - c) - a.y() * s, a.z() * a.y() * (1 - c) + a.x() * s, c + a.z() * a.z() * (1 - c);
+      Ra << c + a.x() * a.x() * t, a.x() * a.y() * t - a.z() * s, a.x() * a.z() * t + a.y() * s,
+          a.y() * a.x() * t + a.z() * s, c + a.y() * a.y() * t, a.y() * a.z() * t - a.x() * s,
+          a.z() * a.x() * t - a.y() * s, a.z() * a.y() * t + a.x() * s, c + a.z() * a.z() * t;
       const Matrix3<S> R0 = X.R;
       X.R.noalias() = R0 * Ra;
     }

@@ -23,19 +23,19 @@ namespace detail {
 template <class S, class D>
 void accumulate_point_jacobian(const Model<S>& model, const Data<S>& data, int link, const Vector3<S>& p_W,
                                const int* col, Eigen::MatrixBase<D>& J) {
-  for (int k = link; k > 0; k = model.parent(k)) {
-    const int qi = model.q_index(k);
-    if (qi < 0) continue;
-    const int c = col ? col[qi] : qi;
+  const KinematicStep<S>* steps = model.steps().data();
+  for (int k = link; k > 0; k = steps[k].parent) {
+    const KinematicStep<S>& st = steps[k];
+    if (st.q_index < 0) continue;
+    const int c = col ? col[st.q_index] : st.q_index;
     if (c < 0) continue;
-    const S m = model.multiplier(k);
     const Vector3<S>& a = data.axis_W[static_cast<std::size_t>(k)];
-    if (model.joint(k).type == JointType::kPrismatic) {
-      J.template block<3, 1>(0, c) += m * a;
+    if (st.prismatic) {
+      J.template block<3, 1>(0, c) += st.multiplier * a;
     } else {
       const Vector3<S> r = p_W - data.X_W_link[static_cast<std::size_t>(k)].p;
-      J.template block<3, 1>(0, c) += m * a.cross(r);
-      J.template block<3, 1>(3, c) += m * a;
+      J.template block<3, 1>(0, c) += st.multiplier * a.cross(r);
+      J.template block<3, 1>(3, c) += st.multiplier * a;
     }
   }
 }

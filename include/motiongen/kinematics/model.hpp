@@ -124,6 +124,20 @@ struct Frame {
   Pose<S> placement;  // X_link_frame
 };
 
+/// One link's share of the FK sweep, stored contiguously for the hot loops (FK, Jacobians,
+/// dynamics): what the Model's checked accessors give, without the checks.
+template <class S = double>
+struct KinematicStep {
+  Matrix3<S> R_origin = Matrix3<S>::Identity();  // joint origin: X_parent_jointframe
+  Vector3<S> p_origin = Vector3<S>::Zero();
+  Vector3<S> axis = Vector3<S>::UnitZ();
+  S multiplier = S(1), offset = S(0);
+  int parent = -1;
+  int q_index = -1;    // -1: fixed
+  int axis_kind = 3;   // 0/1/2: +x/+y/+z, 3: general
+  bool prismatic = false;
+};
+
 template <class S = double>
 class ModelBuilder;
 
@@ -236,7 +250,10 @@ class Model {
   }
 
   // Axis classification used by the FK inner loop: 0/1/2 = +x/+y/+z, 3 = general.
-  int axis_kind(int link) const { return axis_kind_[link]; }
+  int axis_kind(int link) const { return axis_kind_[checked_link(link)]; }
+
+  /// Per-link data of the FK sweep, in link order (index 0 is the root).
+  const std::vector<KinematicStep<S>>& steps() const { return steps_; }
 
  private:
   friend class ModelBuilder<S>;
@@ -276,6 +293,7 @@ class Model {
   std::vector<int> axis_kind_;
   std::vector<int> q_links_;  // per q entry
   std::vector<Frame<S>> frames_;
+  std::vector<KinematicStep<S>> steps_;
   std::vector<CollisionElement<S>> collisions_;
   std::string source_directory_;
   std::vector<std::string> package_paths_;

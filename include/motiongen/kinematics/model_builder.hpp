@@ -344,6 +344,21 @@ Model<S> ModelBuilder<S>::build() const {
     model.offset_[i] = off;
   }
 
+  model.steps_.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    auto& st = model.steps_[static_cast<std::size_t>(i)];
+    const auto& j = model.joints_[i];
+    st.R_origin = j.origin.R;
+    st.p_origin = j.origin.p;
+    st.axis = j.axis;
+    st.multiplier = model.multiplier_[i];
+    st.offset = model.offset_[i];
+    st.parent = model.parent_[i];
+    st.q_index = model.q_index_[i];
+    st.axis_kind = model.axis_kind_[i];
+    st.prismatic = j.type == JointType::kPrismatic;
+  }
+
   // Frames: every link first (same index), then the named extra frames.
   for (int i = 0; i < n; ++i) model.frames_.push_back({model.link_names_[i], i, Pose<S>{}});
   for (const auto& fs : frames_) {
@@ -373,6 +388,40 @@ Model<S> ModelBuilder<S>::build() const {
   std::stable_sort(model.collisions_.begin(), model.collisions_.end(),
                    [](const auto& a, const auto& b) { return a.link < b.link; });
   return model;
+}
+
+/// The path from link `base` to link `tip` as a model of its own, rooted at `base`: the links on
+/// the path with their inertials, collision elements and frames; everything else is dropped.
+/// A mimic joint on the path whose driver is off the path is an error.
+template <class S>
+Model<S> chain_model(const Model<S>& model, const std::string& base, const std::string& tip) {
+  const int b = model.link_index(base), t = model.link_index(tip);
+  check(model.is_ancestor(b, t), "chain_model: link '", base, "' is not on the path from the root to '", tip,
+        "' in model '", model.name(), "'");
+  std::vector<int> path;
+  for (int k = t; k != b; k = model.parent(k)) path.push_back(k);
+  path.push_back(b);
+  std::reverse(path.begin(), path.end());
+  auto on_path = [&](int link) { return std::find(path.begin(), path.end(), link) != path.end(); };
+  ModelBuilder<S> out(model.name() + "[" + base + "->" + tip + "]");
+  out.set_mesh_search(model.source_directory(), model.package_paths());
+  for (int l : path) out.add_link(model.link_name(l), model.inertia(l));
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Joint<S>& j = model.joint(path[i]);
+    if (j.mimic) {
+      bool driver_on_path = false;
+      for (std::size_t k = 1; k < path.size(); ++k)  // path[0]'s joint is dropped with the rest
+        driver_on_path = driver_on_path || model.joint(path[k]).name == j.mimic->driver;
+      check(driver_on_path, "chain_model: mimic joint '", j.name, "' is driven by '", j.mimic->driver,
+            "', which is not on the path from '", base, "' to '", tip, "'");
+    }
+    out.add_joint(j, model.link_name(path[i - 1]), model.link_name(path[i]));
+  }
+  for (int f = model.num_links(); f < model.num_frames(); ++f)
+    if (on_path(model.frame(f).link)) out.add_frame(model.frame(f).name, model.link_name(model.frame(f).link), model.frame(f).placement);
+  for (const auto& c : model.collision_elements())
+    if (on_path(c.link)) out.add_collision(model.link_name(c.link), c);
+  return out.build();
 }
 
 }  // namespace motiongen::kinematics

@@ -129,10 +129,11 @@ inline Model<double> model_from_urdf(const urdf::ModelInterface& urdf_model, con
       }
       b.add_collision(link->name, e);
     }
-    for (auto it = link->child_joints.rbegin(); it != link->child_joints.rend(); ++it) {
-      joints.emplace_back(*it, link->name);
+    // Joints keep urdfdom's child order; the stack is filled in reverse so the first child is
+    // visited first.
+    for (const auto& j : link->child_joints) joints.emplace_back(j, link->name);
+    for (auto it = link->child_joints.rbegin(); it != link->child_joints.rend(); ++it)
       stack.push_back(urdf_model.getLink((*it)->child_link_name));
-    }
   }
 
   for (const auto& [uj, parent] : joints) {
