@@ -59,7 +59,8 @@ if(MOTIONGEN_NATIVE)
   target_compile_definitions(motiongen_project_options INTERFACE EIGEN_MAX_ALIGN_BYTES=16)
   # GCC 12 raises false positives inside its AVX-512 headers: keep them visible, not fatal.
   target_compile_options(motiongen_project_options INTERFACE
-    -Wno-error=array-bounds -Wno-error=maybe-uninitialized -Wno-error=stringop-overflow)
+    -Wno-error=array-bounds -Wno-error=maybe-uninitialized -Wno-error=uninitialized
+    -Wno-error=stringop-overflow)
 endif()
 if(MOTIONGEN_SANITIZE)
   target_compile_options(motiongen_project_options INTERFACE
