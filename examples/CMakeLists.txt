@@ -25,7 +25,3 @@ if(TARGET motiongen_urdf)
 endif()
 # ---- end kinematics ----
 
-# ---- nn (learning core) ----
-motiongen_add_example(sysid_benchmarks SOURCES sysid_benchmarks.cpp LIBS nlohmann_json::nlohmann_json
-                      SMOKE_ARGS --data ${MOTIONGEN_DATA_DIR})
-# ---- end nn ----
