@@ -6,6 +6,7 @@
 // joints (KDL has no mimic), so callers pass multiplier·q + offset for them.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -37,8 +38,10 @@ inline KDL::RigidBodyInertia to_kdl_inertia(const urdf::Link& link) {
 
 /// Chain from link `base` to link `tip` (base must be an ancestor of tip). `joint_names` receives
 /// the names of the chain's moving joints, root to tip.
+/// `armature(name)`, when given, is each moving joint's rotor inertia (KDL's Joint inertia).
 inline KDL::Chain kdl_chain(const urdf::ModelInterface& model, const std::string& base, const std::string& tip,
-                            std::vector<std::string>* joint_names = nullptr) {
+                            std::vector<std::string>* joint_names = nullptr,
+                            const std::function<double(const std::string&)>& armature = {}) {
   std::vector<urdf::JointConstSharedPtr> path;
   auto link = model.getLink(tip);
   if (!link) throw std::runtime_error("kdl_chain: no link '" + tip + "'");
@@ -58,14 +61,14 @@ inline KDL::Chain kdl_chain(const urdf::ModelInterface& model, const std::string
       case urdf::Joint::CONTINUOUS: {
         KDL::Vector a = axis;
         a.Normalize();
-        kj = KDL::Joint(j.name, X_parent_joint.p, a, KDL::Joint::RotAxis);
+        kj = KDL::Joint(j.name, X_parent_joint.p, a, KDL::Joint::RotAxis, 1, 0, armature ? armature(j.name) : 0.0);
         if (joint_names) joint_names->push_back(j.name);
         break;
       }
       case urdf::Joint::PRISMATIC: {
         KDL::Vector a = axis;
         a.Normalize();
-        kj = KDL::Joint(j.name, X_parent_joint.p, a, KDL::Joint::TransAxis);
+        kj = KDL::Joint(j.name, X_parent_joint.p, a, KDL::Joint::TransAxis, 1, 0, armature ? armature(j.name) : 0.0);
         if (joint_names) joint_names->push_back(j.name);
         break;
       }

@@ -45,27 +45,29 @@ void check(bool condition, const Parts&... parts) {
   if (!condition) fail(parts...);
 }
 
-/// Checks a size: "<what>: expected size 7, got 6".
-inline void check_size(Eigen::Index got, Eigen::Index expected, std::string_view what) {
-  if (got != expected) fail(what, ": expected size ", expected, ", got ", got);
+/// Checks a size: "<what>: expected size 7, got 6". `what` may be several parts (streamed only
+/// on failure, so a passing check never allocates).
+template <class... What>
+void check_size(Eigen::Index got, Eigen::Index expected, const What&... what) {
+  if (got != expected) fail(what..., ": expected size ", expected, ", got ", got);
 }
 
 /// Checks a matrix shape: "<what>: expected 6x7, got 6x6".
-inline void check_shape(Eigen::Index rows, Eigen::Index cols, Eigen::Index expected_rows,
-                        Eigen::Index expected_cols, std::string_view what) {
+template <class... What>
+void check_shape(Eigen::Index rows, Eigen::Index cols, Eigen::Index expected_rows, Eigen::Index expected_cols,
+                 const What&... what) {
   if (rows != expected_rows || cols != expected_cols)
-    fail(what, ": expected ", expected_rows, "x", expected_cols, ", got ", rows, "x", cols);
+    fail(what..., ": expected ", expected_rows, "x", expected_cols, ", got ", rows, "x", cols);
 }
 
 /// Checks that every entry is finite: "<what>: entry 3 is nan".
-template <class Derived>
-void check_finite(const Eigen::DenseBase<Derived>& x, std::string_view what) {
+template <class Derived, class... What>
+void check_finite(const Eigen::DenseBase<Derived>& x, const What&... what) {
   for (Eigen::Index j = 0; j < x.cols(); ++j)
     for (Eigen::Index i = 0; i < x.rows(); ++i)
       if (!std::isfinite(static_cast<double>(x(i, j)))) {
-        if (x.cols() == 1)
-          fail(what, ": entry ", i, " is ", static_cast<double>(x(i, j)));
-        fail(what, ": entry (", i, ", ", j, ") is ", static_cast<double>(x(i, j)));
+        if (x.cols() == 1) fail(what..., ": entry ", i, " is ", static_cast<double>(x(i, j)));
+        fail(what..., ": entry (", i, ", ", j, ") is ", static_cast<double>(x(i, j)));
       }
 }
 

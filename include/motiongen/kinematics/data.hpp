@@ -7,6 +7,8 @@
 
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 #include "motiongen/kinematics/model.hpp"
 
 namespace motiongen::kinematics {
@@ -20,7 +22,28 @@ struct Data {
         axis_W(static_cast<std::size_t>(model.num_links()), Vector3<S>::Zero()),
         joint_value(static_cast<std::size_t>(model.num_links()), S(0)),
         q(VectorX<S>::Zero(model.nq())),
-        J(Matrix6X<S>::Zero(6, model.nq())) {}
+        J(Matrix6X<S>::Zero(6, model.nq())),
+        omega(static_cast<std::size_t>(model.num_links())),
+        vel(static_cast<std::size_t>(model.num_links())),
+        alpha(static_cast<std::size_t>(model.num_links())),
+        acc(static_cast<std::size_t>(model.num_links())),
+        force(static_cast<std::size_t>(model.num_links())),
+        moment(static_cast<std::size_t>(model.num_links())),
+        I_spatial(static_cast<std::size_t>(model.num_links())),
+        I_articulated(static_cast<std::size_t>(model.num_links())),
+        V(static_cast<std::size_t>(model.num_links())),
+        A(static_cast<std::size_t>(model.num_links())),
+        bias(static_cast<std::size_t>(model.num_links())),
+        p_articulated(static_cast<std::size_t>(model.num_links())),
+        S_motion(static_cast<std::size_t>(model.num_links())),
+        U(static_cast<std::size_t>(model.num_links())),
+        D(static_cast<std::size_t>(model.num_links()), S(0)),
+        u(static_cast<std::size_t>(model.num_links()), S(0)),
+        M(MatrixX<S>::Zero(model.nq(), model.nq())),
+        tau_work(VectorX<S>::Zero(model.nq())),
+        qd_work(VectorX<S>::Zero(model.nq())),
+        qdd_work(VectorX<S>::Zero(model.nq())),
+        llt(model.nq()) {}
 
   int nq;                               // the model's nq, to catch a Data built for another model
   std::vector<Pose<S>> X_W_link;        // per link
@@ -29,6 +52,17 @@ struct Data {
   std::vector<S> joint_value;           // per link: multiplier*q + offset (0 for fixed)
   VectorX<S> q;                         // the configuration of the last forward_kinematics call
   Matrix6X<S> J;                        // scratch for Jacobians over all of q
+
+  // ---- dynamics (dynamics.hpp); world-aligned, at each link's origin unless noted ----------
+  std::vector<Vector3<S>> omega, vel, alpha, acc;  // angular/linear velocity and acceleration
+  std::vector<Vector3<S>> force, moment;           // RNEA: wrench transmitted to the link (moment about its origin)
+  std::vector<Matrix6<S>> I_spatial;               // spatial inertia, Plücker world coordinates at the world origin
+  std::vector<Matrix6<S>> I_articulated;           // ABA articulated inertia / CRBA composite inertia
+  std::vector<Vector6<S>> V, A, bias, p_articulated, S_motion, U;  // spatial [angular; linear]
+  std::vector<S> D, u;
+  MatrixX<S> M;                                    // joint-space mass matrix (crba)
+  VectorX<S> tau_work, qd_work, qdd_work;
+  Eigen::LLT<MatrixX<S>> llt;                      // forward dynamics of models with mimic joints
 };
 
 /// Throws unless `data` was made for `model` (same sizes).

@@ -242,6 +242,15 @@ class Model {
   /// Package roots given at load time, used for package:// URIs.
   const std::vector<std::string>& package_paths() const { return package_paths_; }
 
+  /// Gravitational acceleration in the root frame (default (0, 0, -9.81) m/s²).
+  const Vector3<S>& gravity() const { return gravity_; }
+  /// True when some joint mimics another (ABA does not apply; forward_dynamics uses CRBA).
+  bool has_mimic_joints() const {
+    for (const auto& j : joints_)
+      if (j.mimic && j.type != JointType::kFixed) return true;
+    return false;
+  }
+
   /// Total mass of all links.
   S total_mass() const {
     S m = S(0);
@@ -297,6 +306,7 @@ class Model {
   std::vector<CollisionElement<S>> collisions_;
   std::string source_directory_;
   std::vector<std::string> package_paths_;
+  Vector3<S> gravity_ = Vector3<S>(S(0), S(0), S(-9.81));
 };
 
 }  // namespace motiongen::kinematics

@@ -25,7 +25,7 @@ class ModelBuilder {
   explicit ModelBuilder(std::string name = "robot") : name_(std::move(name)) {}
 
   /// Starts from an existing model, so that variants can be derived from it.
-  explicit ModelBuilder(const Model<S>& model) : name_(model.name_) {
+  explicit ModelBuilder(const Model<S>& model) : name_(model.name_), gravity_(model.gravity_) {
     source_directory_ = model.source_directory_;
     package_paths_ = model.package_paths_;
     for (int i = 0; i < model.num_links(); ++i) {
@@ -49,6 +49,30 @@ class ModelBuilder {
   ModelBuilder& set_mesh_search(std::string source_directory, std::vector<std::string> package_paths) {
     source_directory_ = std::move(source_directory);
     package_paths_ = std::move(package_paths);
+    return *this;
+  }
+
+  /// Gravitational acceleration in the root frame, m/s².
+  ModelBuilder& set_gravity(const Vector3<S>& g) {
+    check_finite(g, "set_gravity: g");
+    gravity_ = g;
+    return *this;
+  }
+
+  /// Viscous damping (N·m·s/rad) and Coulomb friction (N·m) of a joint, replacing URDF's values.
+  ModelBuilder& set_friction(const std::string& joint_name, S damping, S coulomb) {
+    check(damping >= S(0) && coulomb >= S(0) && std::isfinite(damping) && std::isfinite(coulomb),
+          "model '", name_, "': damping and Coulomb friction of joint '", joint_name, "' must be >= 0, got ",
+          damping, " and ", coulomb);
+    auto& d = joint_spec(joint_name).joint.dynamics;
+    d.damping = damping;
+    d.friction = coulomb;
+    return *this;
+  }
+
+  /// Removes every joint's damping and friction (e.g. to compare with a frictionless peer).
+  ModelBuilder& clear_friction() {
+    for (auto& j : joints_) j.joint.dynamics.damping = j.joint.dynamics.friction = S(0);
     return *this;
   }
 
@@ -203,6 +227,7 @@ class ModelBuilder {
   std::vector<CollisionSpec> collisions_;
   std::string source_directory_;
   std::vector<std::string> package_paths_;
+  Vector3<S> gravity_ = Vector3<S>(S(0), S(0), S(-9.81));
 };
 
 template <class S>
@@ -273,6 +298,7 @@ Model<S> ModelBuilder<S>::build() const {
   model.name_ = name_;
   model.source_directory_ = source_directory_;
   model.package_paths_ = package_paths_;
+  model.gravity_ = gravity_;
   const int n = static_cast<int>(order.size());
   std::vector<int> new_index(links_.size());
   for (int i = 0; i < n; ++i) new_index[order[i]] = i;
@@ -405,6 +431,7 @@ Model<S> chain_model(const Model<S>& model, const std::string& base, const std::
   auto on_path = [&](int link) { return std::find(path.begin(), path.end(), link) != path.end(); };
   ModelBuilder<S> out(model.name() + "[" + base + "->" + tip + "]");
   out.set_mesh_search(model.source_directory(), model.package_paths());
+  out.set_gravity(model.gravity());
   for (int l : path) out.add_link(model.link_name(l), model.inertia(l));
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Joint<S>& j = model.joint(path[i]);

@@ -1,0 +1,386 @@
+// Rigid-body dynamics of kinematic trees: inverse dynamics (RNEA), the joint-space mass matrix
+// (CRBA), forward dynamics (ABA, or CRBA + Cholesky for models with mimic joints), gravity
+// torques, energies. Featherstone, "Rigid Body Dynamics Algorithms" (2008), ch. 5–7.
+//
+// Everything is expressed in world-aligned axes, so no per-link frame change is needed between
+// parent and child: RNEA works with 3-vectors at each link's origin (ω, v, α, a; force and moment
+// about the origin), CRBA and ABA with 6-D spatial vectors in Plücker coordinates at the world
+// origin (motion [ω; v_O], force [n_O; f]), where composite inertias simply add.
+//
+// Joint terms (per joint, applied with the mimic multiplier m of the joint to its driver q_k):
+//   τ_k += m·(armature·q̈_j + damping·q̇_j + coulomb·sign(q̇_j)),  q̇_j = m·q̇_k, q̈_j = m·q̈_k,
+// with sign(0) = 0. External wrenches are one 6-vector per link, [f; n] in world axes with the
+// moment about the link's origin; they act on the link, so τ = RNEA(q, q̇, q̈) − Σ J_iᵀ w_i.
+// All functions run forward_kinematics themselves and allocate nothing once Data exists.
+#pragma once
+
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
+#include "motiongen/kinematics/forward_kinematics.hpp"
+
+namespace motiongen::kinematics {
+
+template <class S>
+using LinkWrenches = std::vector<Vector6<S>>;
+
+namespace detail {
+
+template <class S>
+inline S sign0(S x) {
+  return x > S(0) ? S(1) : (x < S(0) ? S(-1) : S(0));
+}
+
+template <class S>
+void check_wrenches(const Model<S>& model, const std::type_identity_t<LinkWrenches<S>>* f_ext, const char* where) {
+  if (f_ext == nullptr) return;
+  check(static_cast<int>(f_ext->size()) == model.num_links(), where, ": expected one external wrench per link (",
+        model.num_links(), "), got ", f_ext->size());
+  for (std::size_t i = 0; i < f_ext->size(); ++i)
+    check((*f_ext)[i].allFinite(), where, ": external wrench on link '", model.link_name(static_cast<int>(i)),
+          "' is not finite");
+}
+
+// RNEA forward pass: FK, then each link's ω, v (of its origin), α and a, with the base
+// accelerating at −gravity.
+template <class S, class DQ, class DQD, class DQDD>
+void rnea_forward_pass(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q,
+                       const Eigen::MatrixBase<DQD>& qd, const Eigen::MatrixBase<DQDD>& qdd,
+                       const std::type_identity_t<Vector3<S>>& gravity, const char* where) {
+  check_size(qd.size(), model.nq(), where, ": qd");
+  check_size(qdd.size(), model.nq(), where, ": qdd");
+  forward_kinematics(model, data, q);
+  data.qd_work = qd;
+  data.qdd_work = qdd;
+  check_finite(data.qd_work, where, ": qd");
+  check_finite(data.qdd_work, where, ": qdd");
+  const int n = model.num_links();
+  const KinematicStep<S>* st = model.steps().data();
+  data.omega[0].setZero();
+  data.vel[0].setZero();
+  data.alpha[0].setZero();
+  data.acc[0] = -gravity;  // the base accelerates upwards: gravity acts on every link
+  for (int i = 1; i < n; ++i) {
+    const int p = st[i].parent;
+    const Vector3<S>& wp = data.omega[p];
+    const Vector3<S> r = data.X_W_link[i].p - data.X_W_link[p].p;
+    data.omega[i] = wp;
+    data.vel[i] = data.vel[p] + wp.cross(r);
+    data.alpha[i] = data.alpha[p];
+    data.acc[i] = data.acc[p] + data.alpha[p].cross(r) + wp.cross(wp.cross(r));
+    if (st[i].q_index < 0) continue;
+    const S qd_j = st[i].multiplier * data.qd_work(st[i].q_index);
+    const S qdd_j = st[i].multiplier * data.qdd_work(st[i].q_index);
+    const Vector3<S>& s = data.axis_W[i];
+    if (st[i].prismatic) {
+      data.vel[i] += s * qd_j;
+      data.acc[i] += s * qdd_j + S(2) * qd_j * wp.cross(s);
+    } else {
+      data.omega[i] += s * qd_j;
+      data.alpha[i] += s * qdd_j + qd_j * wp.cross(s);
+    }
+  }
+}
+
+// RNEA: writes τ into tau (size nq); joint terms (armature, friction) when `joint_terms`.
+template <class S, class DQ, class DQD, class DQDD, class DT>
+void rnea_impl(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DQD>& qd,
+               const Eigen::MatrixBase<DQDD>& qdd, const Eigen::MatrixBase<DT>& tau_out, const std::type_identity_t<LinkWrenches<S>>* f_ext,
+               bool joint_terms, const std::type_identity_t<Vector3<S>>& gravity, const char* where) {
+  auto& tau = const_cast<Eigen::MatrixBase<DT>&>(tau_out);
+  check_size(tau.size(), model.nq(), where, ": tau");
+  check_wrenches(model, f_ext, where);
+  rnea_forward_pass(model, data, q, qd, qdd, gravity, where);
+  const int n = model.num_links();
+  const KinematicStep<S>* st = model.steps().data();
+  // Wrench each link needs (about its origin), minus what acts on it from outside.
+  for (int i = 0; i < n; ++i) {
+    const Inertia<S>& in = model.inertia(i);
+    const Matrix3<S>& R = data.X_W_link[i].R;
+    const Vector3<S> rc = R * in.com;
+    const Matrix3<S> Ic = R * in.inertia * R.transpose();
+    const Vector3<S>& w = data.omega[i];
+    const Vector3<S> a_c = data.acc[i] + data.alpha[i].cross(rc) + w.cross(w.cross(rc));
+    const Vector3<S> f = in.mass * a_c;
+    data.force[i] = f;
+    data.moment[i] = Ic * data.alpha[i] + w.cross(Ic * w) + rc.cross(f);
+    if (f_ext != nullptr) {
+      data.force[i] -= (*f_ext)[static_cast<std::size_t>(i)].template head<3>();
+      data.moment[i] -= (*f_ext)[static_cast<std::size_t>(i)].template tail<3>();
+    }
+  }
+  tau.setZero();
+  for (int i = n - 1; i >= 1; --i) {
+    const int p = st[i].parent;
+    if (st[i].q_index >= 0) {
+      const Vector3<S>& s = data.axis_W[i];
+      const S m = st[i].multiplier;
+      S t = st[i].prismatic ? s.dot(data.force[i]) : s.dot(data.moment[i]);
+      if (joint_terms) {
+        const auto& dyn = model.joint(i).dynamics;
+        const S qd_j = m * data.qd_work(st[i].q_index), qdd_j = m * data.qdd_work(st[i].q_index);
+        t += dyn.armature * qdd_j + dyn.damping * qd_j + dyn.friction * sign0(qd_j);
+      }
+      tau(st[i].q_index) += m * t;
+    }
+    data.moment[p] += data.moment[i] + (data.X_W_link[i].p - data.X_W_link[p].p).cross(data.force[i]);
+    data.force[p] += data.force[i];
+  }
+}
+
+template <class S>
+Matrix3<S> skew3(const Vector3<S>& v) {
+  Matrix3<S> m;
+  m << S(0), -v.z(), v.y(), v.z(), S(0), -v.x(), -v.y(), v.x(), S(0);
+  return m;
+}
+
+// Spatial motion cross product V ×m X, with V = [ω; v], X = [x_ω; x_v].
+template <class S>
+Vector6<S> cross_motion(const Vector6<S>& V, const Vector6<S>& X) {
+  Vector6<S> out;
+  out.template head<3>() = V.template head<3>().cross(X.template head<3>());
+  out.template tail<3>() =
+      V.template tail<3>().cross(X.template head<3>()) + V.template head<3>().cross(X.template tail<3>());
+  return out;
+}
+
+// Spatial force cross product V ×* F, with F = [n; f].
+template <class S>
+Vector6<S> cross_force(const Vector6<S>& V, const Vector6<S>& F) {
+  Vector6<S> out;
+  out.template head<3>() =
+      V.template head<3>().cross(F.template head<3>()) + V.template tail<3>().cross(F.template tail<3>());
+  out.template tail<3>() = V.template head<3>().cross(F.template tail<3>());
+  return out;
+}
+
+// Spatial inertias and motion subspaces in Plücker world coordinates (after FK).
+template <class S>
+void spatial_setup(const Model<S>& model, Data<S>& data) {
+  const int n = model.num_links();
+  const KinematicStep<S>* st = model.steps().data();
+  for (int i = 0; i < n; ++i) {
+    const Inertia<S>& in = model.inertia(i);
+    const Matrix3<S>& R = data.X_W_link[i].R;
+    const Vector3<S> c = data.X_W_link[i].p + R * in.com;
+    const Matrix3<S> C = skew3(c);
+    Matrix6<S>& I = data.I_spatial[i];
+    I.template topLeftCorner<3, 3>() = R * in.inertia * R.transpose() - in.mass * C * C;
+    I.template topRightCorner<3, 3>() = in.mass * C;
+    I.template bottomLeftCorner<3, 3>() = -in.mass * C;
+    I.template bottomRightCorner<3, 3>() = in.mass * Matrix3<S>::Identity();
+    Vector6<S>& Sm = data.S_motion[i];
+    if (i == 0 || st[i].q_index < 0) {
+      Sm.setZero();
+    } else if (st[i].prismatic) {
+      Sm << Vector3<S>::Zero(), data.axis_W[i];
+    } else {
+      Sm << data.axis_W[i], data.X_W_link[i].p.cross(data.axis_W[i]);
+    }
+  }
+}
+
+}  // namespace detail
+
+/// Inverse dynamics τ = M(q)q̈ + C(q, q̇)q̇ + g(q) + joint terms − Σ J_iᵀ f_ext,i (see the file
+/// comment). q, qd, qdd and tau have size nq.
+template <class S, class DQ, class DQD, class DQDD, class DT>
+void rnea(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DQD>& qd,
+          const Eigen::MatrixBase<DQDD>& qdd, const Eigen::MatrixBase<DT>& tau, const std::type_identity_t<LinkWrenches<S>>* f_ext = nullptr) {
+  detail::rnea_impl(model, data, q, qd, qdd, tau, f_ext, true, model.gravity(), "rnea");
+}
+
+/// Gravity torques g(q) (no joint terms).
+template <class S, class DQ, class DT>
+void gravity_torques(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q,
+                     const Eigen::MatrixBase<DT>& tau) {
+  data.tau_work.setZero();
+  detail::rnea_impl(model, data, q, data.tau_work, data.tau_work, tau, nullptr, false, model.gravity(),
+                    "gravity_torques");
+}
+
+/// C(q, q̇)q̇ + g(q) + damping and friction torques (RNEA with q̈ = 0).
+template <class S, class DQ, class DQD, class DT>
+void nonlinear_effects(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q,
+                       const Eigen::MatrixBase<DQD>& qd, const Eigen::MatrixBase<DT>& tau,
+                       const std::type_identity_t<LinkWrenches<S>>* f_ext = nullptr) {
+  data.tau_work.setZero();
+  detail::rnea_impl(model, data, q, qd, data.tau_work, tau, f_ext, true, model.gravity(), "nonlinear_effects");
+}
+
+/// Joint-space mass matrix M(q) (nq x nq, symmetric, armature on the diagonal) by the composite
+/// rigid body algorithm; mimic joints fold in as M = Σ m_j m_k S_jᵀ I^c S_k. Also left in data.M.
+template <class S, class DQ, class DM>
+void crba(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DM>& M_out) {
+  auto& M = const_cast<Eigen::MatrixBase<DM>&>(M_out);
+  check_shape(M.rows(), M.cols(), model.nq(), model.nq(), "crba: M");
+  forward_kinematics(model, data, q);
+  detail::spatial_setup(model, data);
+  const int n = model.num_links();
+  const KinematicStep<S>* st = model.steps().data();
+  for (int i = 0; i < n; ++i) data.I_articulated[i] = data.I_spatial[i];
+  for (int i = n - 1; i >= 1; --i) data.I_articulated[st[i].parent] += data.I_articulated[i];
+  M.setZero();
+  for (int k = n - 1; k >= 1; --k) {
+    if (st[k].q_index < 0) continue;
+    const Vector6<S> F = data.I_articulated[k] * data.S_motion[k];
+    const int b = st[k].q_index;
+    const S mk = st[k].multiplier;
+    M(b, b) += mk * mk * model.joint(k).dynamics.armature;
+    for (int j = k; j >= 1; j = st[j].parent) {
+      if (st[j].q_index < 0) continue;
+      const int a = st[j].q_index;
+      const S v = st[j].multiplier * mk * data.S_motion[j].dot(F);
+      M(a, b) += v;
+      if (j != k) M(b, a) += v;
+    }
+  }
+  data.M = M;
+}
+
+/// Forward dynamics by the articulated-body algorithm: q̈ from τ (joint terms subtracted first).
+/// Needs a model without mimic joints (their coupling breaks ABA's recursion); forward_dynamics()
+/// handles both kinds.
+template <class S, class DQ, class DQD, class DT, class DA>
+void aba(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DQD>& qd,
+         const Eigen::MatrixBase<DT>& tau, const Eigen::MatrixBase<DA>& qdd_out, const std::type_identity_t<LinkWrenches<S>>* f_ext = nullptr) {
+  auto& qdd = const_cast<Eigen::MatrixBase<DA>&>(qdd_out);
+  check(!model.has_mimic_joints(), "aba: model '", model.name(),
+        "' has mimic joints, which the articulated-body recursion cannot couple; use forward_dynamics()");
+  check_size(qd.size(), model.nq(), "aba: qd");
+  check_size(tau.size(), model.nq(), "aba: tau");
+  check_size(qdd.size(), model.nq(), "aba: qdd");
+  detail::check_wrenches(model, f_ext, "aba");
+  forward_kinematics(model, data, q);
+  data.qd_work = qd;
+  data.tau_work = tau;
+  check_finite(data.qd_work, "aba: qd");
+  check_finite(data.tau_work, "aba: tau");
+  detail::spatial_setup(model, data);
+  const int n = model.num_links();
+  const KinematicStep<S>* st = model.steps().data();
+  // Pass 1: velocities, velocity-product accelerations, bias forces.
+  data.V[0].setZero();
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      const S qd_i = st[i].q_index >= 0 ? data.qd_work(st[i].q_index) : S(0);
+      const Vector6<S> vJ = data.S_motion[i] * qd_i;
+      data.V[i] = data.V[st[i].parent] + vJ;
+      data.bias[i] = detail::cross_motion(data.V[i], vJ);
+    } else {
+      data.bias[0].setZero();
+    }
+    data.I_articulated[i] = data.I_spatial[i];
+    data.p_articulated[i] = detail::cross_force(data.V[i], Vector6<S>(data.I_spatial[i] * data.V[i]));
+    if (f_ext != nullptr) {
+      const Vector6<S>& w = (*f_ext)[static_cast<std::size_t>(i)];
+      Vector6<S> F;  // [f; n about the link origin] -> [n about the world origin; f]
+      F << w.template tail<3>() + data.X_W_link[i].p.cross(w.template head<3>()), w.template head<3>();
+      data.p_articulated[i] -= F;
+    }
+  }
+  // Pass 2: articulated inertias, leaves to root.
+  for (int i = n - 1; i >= 1; --i) {
+    const int p = st[i].parent;
+    if (st[i].q_index >= 0) {
+      const int k = st[i].q_index;
+      const auto& dyn = model.joint(i).dynamics;
+      const S qd_i = data.qd_work(k);
+      data.U[i] = data.I_articulated[i] * data.S_motion[i];
+      data.D[i] = data.S_motion[i].dot(data.U[i]) + dyn.armature;
+      data.u[i] = data.tau_work(k) - dyn.damping * qd_i - dyn.friction * detail::sign0(qd_i) -
+                  data.S_motion[i].dot(data.p_articulated[i]);
+      const Matrix6<S> Ia = data.I_articulated[i] - data.U[i] * data.U[i].transpose() / data.D[i];
+      data.I_articulated[p] += Ia;
+      data.p_articulated[p] += data.p_articulated[i] + Ia * data.bias[i] + data.U[i] * (data.u[i] / data.D[i]);
+    } else {
+      data.I_articulated[p] += data.I_articulated[i];
+      data.p_articulated[p] += data.p_articulated[i] + data.I_articulated[i] * data.bias[i];
+    }
+  }
+  // Pass 3: accelerations, root to leaves (the base accelerates upwards to model gravity).
+  data.A[0] << Vector3<S>::Zero(), -model.gravity();
+  for (int i = 1; i < n; ++i) {
+    const Vector6<S> a = data.A[st[i].parent] + data.bias[i];
+    if (st[i].q_index >= 0) {
+      const S qdd_i = (data.u[i] - data.U[i].dot(a)) / data.D[i];
+      qdd(st[i].q_index) = qdd_i;
+      data.A[i] = a + data.S_motion[i] * qdd_i;
+    } else {
+      data.A[i] = a;
+    }
+  }
+}
+
+/// Forward dynamics for any model: ABA without mimic joints, otherwise q̈ = M⁻¹(τ − h) with M
+/// from CRBA and h from RNEA (Cholesky in data.llt, preallocated).
+template <class S, class DQ, class DQD, class DT, class DA>
+void forward_dynamics(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q,
+                      const Eigen::MatrixBase<DQD>& qd, const Eigen::MatrixBase<DT>& tau,
+                      const Eigen::MatrixBase<DA>& qdd_out, const std::type_identity_t<LinkWrenches<S>>* f_ext = nullptr) {
+  if (!model.has_mimic_joints()) {
+    aba(model, data, q, qd, tau, qdd_out, f_ext);
+    return;
+  }
+  auto& qdd = const_cast<Eigen::MatrixBase<DA>&>(qdd_out);
+  check_size(tau.size(), model.nq(), "forward_dynamics: tau");
+  check_size(qdd.size(), model.nq(), "forward_dynamics: qdd");
+  check_finite(tau, "forward_dynamics: tau");
+  nonlinear_effects(model, data, q, qd, qdd, f_ext);  // h into qdd, as scratch
+  data.qdd_work = tau - qdd;                          // τ − h
+  crba(model, data, q, data.M);
+  data.llt.compute(data.M);
+  check(data.llt.info() == Eigen::Success, "forward_dynamics: mass matrix of model '", model.name(),
+        "' is not positive definite (a moving joint with no mass beyond it?)");
+  qdd = data.llt.solve(data.qdd_work);
+}
+
+/// Kinetic energy ½ Σ (m|v_c|² + ωᵀ I_c ω) + ½ Σ armature q̇_j², from link velocities (not from M).
+template <class S, class DQ, class DQD>
+S kinetic_energy(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DQD>& qd) {
+  data.tau_work.setZero();
+  detail::rnea_forward_pass(model, data, q, qd, data.tau_work, Vector3<S>::Zero(), "kinetic_energy");
+  S T = S(0);
+  const KinematicStep<S>* st = model.steps().data();
+  for (int i = 1; i < model.num_links(); ++i) {
+    const Inertia<S>& in = model.inertia(i);
+    const Matrix3<S>& R = data.X_W_link[i].R;
+    const Vector3<S> rc = R * in.com;
+    const Vector3<S> v_c = data.vel[i] + data.omega[i].cross(rc);
+    T += S(0.5) * (in.mass * v_c.squaredNorm() + data.omega[i].dot(R * in.inertia * R.transpose() * data.omega[i]));
+    if (st[i].q_index >= 0) {
+      const S qd_j = st[i].multiplier * data.qd_work(st[i].q_index);
+      T += S(0.5) * model.joint(i).dynamics.armature * qd_j * qd_j;
+    }
+  }
+  return T;
+}
+
+/// Potential energy −Σ m gᵀ c (zero at the root's height).
+template <class S, class DQ>
+S potential_energy(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q) {
+  forward_kinematics(model, data, q);
+  S U = S(0);
+  for (int i = 0; i < model.num_links(); ++i) {
+    const Inertia<S>& in = model.inertia(i);
+    U -= in.mass * model.gravity().dot(data.X_W_link[i] * in.com);
+  }
+  return U;
+}
+
+/// RNEA over many configurations at once (columns of Q, Qd, Qdd -> columns of Tau), e.g. the
+/// planner's torque cost over a rollout. Loops today; the signature allows vectorising later.
+template <class S, class DQ, class DQD, class DQDD, class DT>
+void rnea_batch(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& Q, const Eigen::MatrixBase<DQD>& Qd,
+                const Eigen::MatrixBase<DQDD>& Qdd, const Eigen::MatrixBase<DT>& Tau_out) {
+  auto& Tau = const_cast<Eigen::MatrixBase<DT>&>(Tau_out);
+  check_shape(Q.rows(), Q.cols(), model.nq(), Q.cols(), "rnea_batch: Q");
+  check_shape(Qd.rows(), Qd.cols(), model.nq(), Q.cols(), "rnea_batch: Qd");
+  check_shape(Qdd.rows(), Qdd.cols(), model.nq(), Q.cols(), "rnea_batch: Qdd");
+  check_shape(Tau.rows(), Tau.cols(), model.nq(), Q.cols(), "rnea_batch: Tau");
+  for (Eigen::Index k = 0; k < Q.cols(); ++k) rnea(model, data, Q.col(k), Qd.col(k), Qdd.col(k), Tau.col(k));
+}
+
+}  // namespace motiongen::kinematics
