@@ -17,8 +17,8 @@ endfunction()
 
 # ---- kinematics ----
 if(TARGET motiongen_urdf AND orocos_kdl_FOUND)
-  motiongen_add_benchmark(bench_kinematics_fk SOURCES bench_kinematics_fk.cpp
+  motiongen_add_benchmark(bench_kinematics SOURCES bench_kinematics.cpp
                           LIBS motiongen_urdf ${orocos_kdl_LIBRARIES})
-  target_include_directories(bench_kinematics_fk PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_include_directories(bench_kinematics PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()
 # ---- end kinematics ----

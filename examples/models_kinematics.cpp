@@ -17,6 +17,7 @@
 #include "common/svg.hpp"
 #include "common/timing.hpp"
 #include "motiongen/core/rng.hpp"
+#include "motiongen/kinematics/dynamics.hpp"
 #include "motiongen/kinematics/forward_kinematics.hpp"
 #include "motiongen/kinematics/jacobian.hpp"
 
@@ -57,7 +58,55 @@ struct ArmResult {
   double jacobian_error = 0;
   double jacobian_ns = 0, fk_jacobian_ns = 0;
   double mean_manipulability = 0;
+  // Dynamics of the arm as its own model (base -> tip path).
+  double rnea_ns = 0, aba_ns = 0, crba_ns = 0;
+  double aba_rnea_error = 0;   // max |ABA(RNEA(q, v, a)) - a|, rad/s²
+  double crba_rnea_error = 0;  // max |M - [RNEA(q, 0, e_j) - RNEA(q, 0, 0)]_j|, relative to max |M|
 };
+
+// Times and checks RNEA, ABA and CRBA on one arm.
+void measure_dynamics(const Model<double>& arm_model, Rng& rng, int samples, int batch, int repeats, ArmResult& ar) {
+  Data<double> d(arm_model);
+  const int n = arm_model.nq();
+  std::vector<Eigen::VectorXd> Q, V, A, T;
+  for (int k = 0; k < 256; ++k) {
+    Q.push_back(random_configuration(arm_model, rng));
+    V.push_back(Eigen::VectorXd::NullaryExpr(n, [&] { return rng.uniform(-1, 1); }));
+    A.push_back(Eigen::VectorXd::NullaryExpr(n, [&] { return rng.uniform(-2, 2); }));
+    T.emplace_back(n);
+    rnea(arm_model, d, Q.back(), V.back(), A.back(), T.back());
+  }
+  Eigen::VectorXd tau(n), qdd(n), g(n), col(n);
+  Eigen::MatrixXd M(n, n);
+  for (int k = 0; k < samples; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k) & 255;
+    forward_dynamics(arm_model, d, Q[i], V[i], T[i], qdd);
+    ar.aba_rnea_error = std::max(ar.aba_rnea_error, (qdd - A[i]).lpNorm<Eigen::Infinity>());
+    if (k < 50) {
+      crba(arm_model, d, Q[i], M);
+      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+      rnea(arm_model, d, Q[i], zero, zero, g);
+      for (int j = 0; j < n; ++j) {
+        rnea(arm_model, d, Q[i], zero, Eigen::VectorXd::Unit(n, j), col);
+        ar.crba_rnea_error = std::max(ar.crba_rnea_error, (M.col(j) - (col - g)).lpNorm<Eigen::Infinity>() / M.lpNorm<Eigen::Infinity>());
+      }
+    }
+  }
+  ar.rnea_ns = examples::median_ns_per_call(
+      [&](int k) {
+        const std::size_t i = static_cast<std::size_t>(k) & 255;
+        rnea(arm_model, d, Q[i], V[i], A[i], tau);
+      },
+      batch, repeats);
+  ar.aba_ns = examples::median_ns_per_call(
+      [&](int k) {
+        const std::size_t i = static_cast<std::size_t>(k) & 255;
+        forward_dynamics(arm_model, d, Q[i], V[i], T[i], qdd);
+      },
+      batch, repeats);
+  ar.crba_ns = examples::median_ns_per_call([&](int k) { crba(arm_model, d, Q[static_cast<std::size_t>(k) & 255], M); },
+                                            batch, repeats);
+}
 
 struct RobotResult {
   std::string name;
@@ -181,6 +230,9 @@ int main(int argc, char** argv) {
               chain_jacobian(model, data, chain, J);
             },
             timing_batch, timing_repeats);
+        measure_dynamics(chain_model(model, arm.base, model.frame(chain.tip_frame).name), rng, n_accuracy, timing_batch,
+                         timing_repeats, ar);
+        gates_ok = gates_ok && ar.aba_rnea_error < 1e-8 && ar.crba_rnea_error < 1e-12;
         rr.arms.push_back(ar);
       }
       results.push_back(rr);
@@ -215,9 +267,25 @@ int main(int argc, char** argv) {
         time_csv << r.name << "," << a.arm << "," << r.fk_ns / 1000 << "," << a.jacobian_ns / 1000 << ","
                  << a.fk_jacobian_ns / 1000 << "\n";
       }
+    std::cout << "\n## Dynamics of each arm as its own model (median µs per call; checks over " << n_accuracy
+              << " configurations)\n\n| robot | arm | RNEA (µs) | ABA (µs) | CRBA (µs) | max \\|ABA(RNEA(q,v,a)) − a\\| (rad/s²) | "
+                 "CRBA vs RNEA columns (relative) |\n|---|---|---|---|---|---|---|\n";
+    std::ofstream dyn_csv(opt.out / "dynamics.csv");
+    dyn_csv << "robot,arm,rnea_us,aba_us,crba_us,aba_rnea_max_error,crba_rnea_relative_error\n";
+    for (const auto& r : results)
+      for (const auto& a : r.arms) {
+        std::cout << "| " << r.name << " | " << a.arm << " | " << fmt(a.rnea_ns / 1000) << " | " << fmt(a.aba_ns / 1000)
+                  << " | " << fmt(a.crba_ns / 1000) << " | " << fmt(a.aba_rnea_error) << " | " << fmt(a.crba_rnea_error)
+                  << " |\n";
+        dyn_csv << r.name << "," << a.arm << "," << a.rnea_ns / 1000 << "," << a.aba_ns / 1000 << "," << a.crba_ns / 1000
+                << "," << a.aba_rnea_error << "," << a.crba_rnea_error << "\n";
+      }
+    std::cout << "\nRNEA agreement with KDL's ChainIdSolver_RNE (an independent implementation) is checked in "
+                 "tests/kinematics (RneaVsKdl) and reported by benchmarks/bench_kinematics (counter max_abs_diff_Nm); "
+                 "examples do not link KDL.\n";
     std::cout << "\nFor scale (not measured here): KDL takes about 0.8–1.8 µs (FK) and 2.2–4.4 µs (Jacobian) on these "
                  "arms on this kind of machine; Pinocchio reports 0.86 µs and 1.0 µs on a 6-DoF UR5 (Apple M2). "
-                 "benchmarks/bench_kinematics_fk runs KDL beside motiongen in one process.\n";
+                 "benchmarks/bench_kinematics runs KDL beside motiongen in one process.\n";
 
     // ---- summary.json --------------------------------------------------------------------
     json summary;
@@ -229,7 +297,12 @@ int main(int argc, char** argv) {
                 {"jacobian_fd_max_error", a.jacobian_error},
                 {"chain_jacobian_time_us", a.jacobian_ns / 1000},
                 {"fk_plus_jacobian_time_us", a.fk_jacobian_ns / 1000},
-                {"mean_manipulability", a.mean_manipulability}};
+                {"mean_manipulability", a.mean_manipulability},
+                {"rnea_time_us", a.rnea_ns / 1000},
+                {"aba_time_us", a.aba_ns / 1000},
+                {"crba_time_us", a.crba_ns / 1000},
+                {"aba_rnea_max_error", a.aba_rnea_error},
+                {"crba_rnea_relative_error", a.crba_rnea_error}};
         if (a.reference_position_error >= 0) {
           ja["fk_reference_max_position_error_m"] = a.reference_position_error;
           ja["fk_reference_max_rotation_error_rad"] = a.reference_rotation_error;
@@ -254,7 +327,7 @@ int main(int argc, char** argv) {
       well_formed = well_formed && parsed.contains(r.name) && parsed[r.name]["fk_time_us"].is_number();
       for (const auto& a : r.arms) well_formed = well_formed && parsed[r.name]["arms"][a.arm]["jacobian_fd_max_error"].is_number();
     }
-    std::cout << "\nWrote " << (opt.out / "summary.json").string() << ", accuracy.csv, timing.csv, joints_*.csv, "
+    std::cout << "\nWrote " << (opt.out / "summary.json").string() << ", accuracy.csv, timing.csv, dynamics.csv, joints_*.csv, "
               << "workspace_top_view.svg\n";
     if (!well_formed) {
       std::cerr << "models_kinematics: summary.json is not well formed\n";
@@ -262,7 +335,8 @@ int main(int argc, char** argv) {
     }
     if (!gates_ok) {
       std::cerr << "models_kinematics: an accuracy gate failed (FK vs reference < " << kMaxReferenceError
-                << ", Jacobian vs finite differences < " << kMaxJacobianError << ")\n";
+                << ", Jacobian vs finite differences < " << kMaxJacobianError
+                << ", ABA(RNEA) < 1e-8, CRBA vs RNEA < 1e-12)\n";
       return 1;
     }
     return 0;

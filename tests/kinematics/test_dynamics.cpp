@@ -52,24 +52,34 @@ Model<double> baxter_with_armature(bool friction) {
   return b.build();
 }
 
-struct KdlArm {
-  std::string tip;
+struct DynCase {
+  std::string urdf, base, tip;
 };
 
-class RneaVsKdl : public ::testing::TestWithParam<std::string> {};
+void PrintTo(const DynCase& c, std::ostream* os) { *os << c.urdf << " " << c.base << " -> " << c.tip; }
 
+class RneaVsKdl : public ::testing::TestWithParam<DynCase> {};
+
+// The arm as its own model (chain_model), with armature on every joint and no friction (KDL
+// models rotor inertia but no friction).
 TEST_P(RneaVsKdl, TorquesAgreeIncludingRotorInertia) {
-  const Model<double> model = baxter_with_armature(false);  // KDL has no friction
+  const DynCase& c = GetParam();
+  const std::string path = std::string(MOTIONGEN_MODELS_DIR) + "/" + c.urdf;
+  const Model<double> arm0 = chain_model(load_urdf_file(path), c.base, c.tip);
+  ModelBuilder<double> b(arm0);
+  b.clear_friction();
+  for (int i = 0; i < arm0.nq(); ++i) b.set_armature(arm0.joint_name(i), 0.05 + 0.01 * i);
+  const Model<double> model = b.build();
   Data<double> data(model);
-  const auto urdf_model = urdf::parseURDFFile(kBaxter);
+  const auto urdf_model = urdf::parseURDFFile(path);
   ASSERT_TRUE(urdf_model);
   std::vector<std::string> names;
-  const KDL::Chain chain = test::kdl_chain(*urdf_model, "base", GetParam(), &names, [&](const std::string& j) {
+  const KDL::Chain chain = test::kdl_chain(*urdf_model, c.base, c.tip, &names, [&](const std::string& j) {
     return model.joint(model.joint_link(model.joint_index(j))).dynamics.armature;
   });
   KDL::ChainIdSolver_RNE kdl_rne(chain, KDL::Vector(0, 0, -9.81));
-  const Chain mg = make_chain(model, "base", GetParam());
-  ASSERT_EQ(static_cast<int>(names.size()), mg.size());
+  ASSERT_EQ(static_cast<int>(names.size()), model.nq());
+  for (int i = 0; i < model.nq(); ++i) ASSERT_EQ(model.joint_name(i), names[static_cast<std::size_t>(i)]);
   Rng rng(21);
   double max_err = 0, max_tau = 0;
   for (int k = 0; k < 100; ++k) {
@@ -77,25 +87,25 @@ TEST_P(RneaVsKdl, TorquesAgreeIncludingRotorInertia) {
                           qdd = random_vector(model.nq(), rng, 5.0);
     Eigen::VectorXd tau(model.nq());
     rnea(model, data, q, qd, qdd, tau);
-    KDL::JntArray kq(chain.getNrOfJoints()), kqd(chain.getNrOfJoints()), kqdd(chain.getNrOfJoints()),
-        ktau(chain.getNrOfJoints());
-    for (int c = 0; c < mg.size(); ++c) {
-      ASSERT_EQ(model.joint_name(mg.q_indices[c]), names[static_cast<std::size_t>(c)]);
-      kq(c) = q(mg.q_indices[c]);
-      kqd(c) = qd(mg.q_indices[c]);
-      kqdd(c) = qdd(mg.q_indices[c]);
-    }
+    const unsigned n = chain.getNrOfJoints();
+    KDL::JntArray kq(n), kqd(n), kqdd(n), ktau(n);
+    kq.data = q;
+    kqd.data = qd;
+    kqdd.data = qdd;
     KDL::Wrenches fext(chain.getNrOfSegments(), KDL::Wrench::Zero());
     ASSERT_GE(kdl_rne.CartToJnt(kq, kqd, kqdd, fext, ktau), 0);
-    for (int c = 0; c < mg.size(); ++c) {
-      max_err = std::max(max_err, std::abs(ktau(c) - tau(mg.q_indices[c])));
-      max_tau = std::max(max_tau, std::abs(ktau(c)));
-    }
+    max_err = std::max(max_err, (ktau.data - tau).lpNorm<Eigen::Infinity>());
+    max_tau = std::max(max_tau, ktau.data.lpNorm<Eigen::Infinity>());
   }
   EXPECT_LT(max_err, 1e-10 * std::max(1.0, max_tau)) << "largest torque " << max_tau;
 }
 
-INSTANTIATE_TEST_SUITE_P(Baxter, RneaVsKdl, ::testing::Values("left_hand", "right_hand"));
+INSTANTIATE_TEST_SUITE_P(Arms, RneaVsKdl,
+                         ::testing::Values(DynCase{"baxter/baxter.urdf", "base", "left_hand"},
+                                           DynCase{"baxter/baxter.urdf", "base", "right_hand"},
+                                           DynCase{"centauro/centauro.urdf", "torso_2", "arm1_7"},
+                                           DynCase{"centauro/centauro.urdf", "torso_2", "right_hand_tcp"},
+                                           DynCase{"ur5e_sih/ur5e_sih.urdf", "base_link", "tool0"}));
 
 // Models for the consistency tests: Baxter with friction and armature (ABA path), the vendor arm
 // (mimic joints: CRBA + Cholesky path) and the hand-built tree (prismatic, general axes, mimics).

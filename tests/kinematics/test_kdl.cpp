@@ -70,7 +70,9 @@ TEST_P(KdlCrossCheck, ForwardKinematicsAndJacobianAgree) {
     }
     KDL::Frame F;
     ASSERT_GE(kdl_fk.JntToCart(qk, F), 0);
-    const Pose<double>& X = data.X_W_frame[tip];
+    // KDL works in the chain's base frame; motiongen in the root frame, world-aligned.
+    const Pose<double>& X_W_base = data.X_W_link[static_cast<std::size_t>(model.link_index(c.base))];
+    const Pose<double> X = X_W_base.inverse() * data.X_W_frame[tip];
     for (int r = 0; r < 3; ++r) {
       max_p = std::max(max_p, std::abs(F.p(r) - X.p(r)));
       for (int s = 0; s < 3; ++s) max_R = std::max(max_R, std::abs(F.M(r, s) - X.R(r, s)));
@@ -82,10 +84,18 @@ TEST_P(KdlCrossCheck, ForwardKinematicsAndJacobianAgree) {
     for (std::size_t j = 0; j < kdl_joints.size(); ++j)
       J_kdl_mapped.col(model.q_index(kdl_link[j])) += model.multiplier(kdl_link[j]) * Jk.data.col(static_cast<Eigen::Index>(j));
     frame_jacobian(model, data, tip, J_full);
-    // Columns of joints outside the chain are zero in both.
-    max_J = std::max(max_J, (J_full - J_kdl_mapped).lpNorm<Eigen::Infinity>());
+    J_full.topRows<3>() = X_W_base.R.transpose() * J_full.topRows<3>();
+    J_full.bottomRows<3>() = X_W_base.R.transpose() * J_full.bottomRows<3>();
+    // Joints above the chain base (Centauro's torso yaw) are not in KDL's chain: compare the
+    // chain's columns; every other column below the base is zero in both.
+    for (int col = 0; col < model.nq(); ++col)
+      if (mg.column_of[static_cast<std::size_t>(col)] >= 0 ||
+          (model.joint_link(col) != model.link_index(c.base) && model.is_ancestor(model.link_index(c.base), model.joint_link(col))))
+        max_J = std::max(max_J, (J_full.col(col) - J_kdl_mapped.col(col)).lpNorm<Eigen::Infinity>());
     Eigen::MatrixXd Jc(6, mg.size());
     chain_jacobian(model, data, mg, Jc);
+    Jc.topRows<3>() = X_W_base.R.transpose() * Jc.topRows<3>();
+    Jc.bottomRows<3>() = X_W_base.R.transpose() * Jc.bottomRows<3>();
     for (int col = 0; col < mg.size(); ++col)
       max_J = std::max(max_J, (Jc.col(col) - J_kdl_mapped.col(mg.q_indices[col])).lpNorm<Eigen::Infinity>());
   }
@@ -100,6 +110,11 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ChainCase{"models/baxter/baxter.urdf", "base", "left_hand", {}},
                       ChainCase{"models/baxter/baxter.urdf", "base", "right_hand", {}},
                       ChainCase{"models/baxter/baxter.urdf", "base", "left_gripper", {}},
+                      ChainCase{"models/centauro/centauro.urdf", "torso_2", "arm1_7", {}},
+                      ChainCase{"models/centauro/centauro.urdf", "base_link", "right_hand_tcp", {}},
+                      ChainCase{"models/ur5e_sih/ur5e_sih.urdf", "base_link", "tool0", {}},
+                      ChainCase{"models/ur5e_sih/ur5e_sih.urdf", "base_link", "if_tip", {}},
+                      ChainCase{"models/ur5e_sih/ur5e_sih.urdf", "base_link", "th_tip", {}},
                       ChainCase{"vendor_robot/urdf/vendor_arm.urdf", "base_link", "tool0", {MOTIONGEN_TEST_DATA_DIR}},
                       ChainCase{"vendor_robot/urdf/vendor_arm.urdf", "base_link", "finger_right", {MOTIONGEN_TEST_DATA_DIR}}),
     [](const auto& info) {

@@ -2,6 +2,8 @@
 // the Baxter model, acceleration-limit side files, and every malformed case named in the issue.
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -176,6 +178,64 @@ TEST(Urdf, BaxterModelLoads) {
   const auto with_acc = with_acceleration_limits(m, std::string(MOTIONGEN_MODELS_DIR) + "/baxter/baxter.limits");
   for (int i = 0; i < with_acc.nq(); ++i) EXPECT_TRUE(std::isfinite(with_acc.limits(i).acceleration)) << with_acc.joint_name(i);
   EXPECT_FALSE(std::isfinite(m.limits(0).acceleration));
+}
+
+TEST(Urdf, CentauroHasTheThesisSphereModelAndAStaticBody) {
+  const auto m = load_urdf_file(std::string(MOTIONGEN_MODELS_DIR) + "/centauro/centauro.urdf");
+  // Thesis ch. 4.5.1: 18 spheres per arm, 37 on the left hand, 39 on the right, 112 in all.
+  std::map<std::string, int> per_group;
+  std::set<std::string> names;
+  int static_elements = 0;
+  for (const auto& c : m.collision_elements()) {
+    EXPECT_TRUE(names.insert(c.name).second) << "duplicate element name " << c.name;
+    const std::string& link = m.link_name(c.link);
+    if (c.type != ShapeType::kSphere || link == "torso_2" || link == "pelvis" || link == "base_link") {
+      ++static_elements;
+      continue;
+    }
+    const std::string group = link.rfind("arm1_", 0) == 0 ? "arm1" : link.rfind("arm2_", 0) == 0 ? "arm2" : link;
+    ++per_group[group];
+  }
+  EXPECT_EQ(per_group["arm1"], 18);
+  EXPECT_EQ(per_group["arm2"], 18);
+  EXPECT_EQ(per_group["left_hand"], 37);
+  EXPECT_EQ(per_group["right_hand"], 39);
+  int total = 0;
+  for (const auto& [g, n] : per_group) total += n;
+  EXPECT_EQ(total, 112);
+  EXPECT_GT(static_elements, 0);
+  EXPECT_EQ(m.nq(), 15);  // torso yaw + 2 x 7; the planning model locks the torso
+  const auto planning = ModelBuilder<double>(m).lock_joint("torso_yaw", 0.0).build();
+  EXPECT_EQ(planning.nq(), 14);
+  const auto with_acc = with_acceleration_limits(planning, std::string(MOTIONGEN_MODELS_DIR) + "/centauro/centauro.limits");
+  for (int i = 0; i < with_acc.nq(); ++i) EXPECT_TRUE(std::isfinite(with_acc.limits(i).acceleration)) << with_acc.joint_name(i);
+}
+
+TEST(Urdf, Ur5eSihHandHasFiveActuatorsAndNamedFingerFrames) {
+  const auto m = load_urdf_file(std::string(MOTIONGEN_MODELS_DIR) + "/ur5e_sih/ur5e_sih.urdf");
+  EXPECT_EQ(m.nq(), 11);  // 6 arm joints + 5 hand actuators
+  int hand_joints = 0, mimics = 0;
+  for (int l = 1; l < m.num_links(); ++l) {
+    const auto& j = m.joint(l);
+    if (j.type == JointType::kFixed) continue;
+    if (m.is_ancestor(m.link_index("palm"), l)) ++hand_joints;
+    if (j.mimic) {
+      ++mimics;
+      EXPECT_DOUBLE_EQ(m.multiplier(l), 1.0) << j.name;
+      EXPECT_DOUBLE_EQ(m.offset(l), 0.0) << j.name;
+    }
+  }
+  EXPECT_EQ(hand_joints, 11);
+  EXPECT_EQ(mimics, 6);
+  for (const char* f : {"th", "if", "mf", "rf", "lf"}) {
+    EXPECT_TRUE(m.has_frame(std::string(f) + "_tip")) << f;
+    EXPECT_TRUE(m.has_frame(std::string(f) + "_middle")) << f;
+  }
+  EXPECT_NEAR(m.limits(m.joint_index("shoulder_pan_joint")).velocity, M_PI, 1e-12);
+  EXPECT_NEAR(m.limits(m.joint_index("elbow_joint")).upper, M_PI, 1e-12);
+  EXPECT_DOUBLE_EQ(m.limits(m.joint_index("shoulder_pan_joint")).effort, 150);
+  EXPECT_DOUBLE_EQ(m.limits(m.joint_index("wrist_1_joint")).effort, 28);
+  EXPECT_NEAR(m.inertia(m.link_index("upper_arm_link")).mass, 8.058, 1e-12);  // UR's official mass
 }
 
 TEST(Urdf, AccelerationLimitsFileErrorsNameFileLineAndJoint) {

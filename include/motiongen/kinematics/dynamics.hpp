@@ -99,12 +99,14 @@ void rnea_impl(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>
     const Inertia<S>& in = model.inertia(i);
     const Matrix3<S>& R = data.X_W_link[i].R;
     const Vector3<S> rc = R * in.com;
-    const Matrix3<S> Ic = R * in.inertia * R.transpose();
     const Vector3<S>& w = data.omega[i];
     const Vector3<S> a_c = data.acc[i] + data.alpha[i].cross(rc) + w.cross(w.cross(rc));
     const Vector3<S> f = in.mass * a_c;
     data.force[i] = f;
-    data.moment[i] = Ic * data.alpha[i] + w.cross(Ic * w) + rc.cross(f);
+    // Rotational terms in link axes (three matrix-vector products instead of forming R Ic Rᵀ).
+    const Vector3<S> w_b = R.transpose() * w, alpha_b = R.transpose() * data.alpha[i];
+    const Vector3<S> n_b = in.inertia * alpha_b + w_b.cross(in.inertia * w_b);
+    data.moment[i] = R * n_b + rc.cross(f);
     if (f_ext != nullptr) {
       data.force[i] -= (*f_ext)[static_cast<std::size_t>(i)].template head<3>();
       data.moment[i] -= (*f_ext)[static_cast<std::size_t>(i)].template tail<3>();
