@@ -5,6 +5,7 @@
 // and the IK solvers work on these columns and treat every other joint as held still.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct Chain {
   int tip_frame = 0;
   std::vector<int> q_indices;  // chain joint k is q[q_indices[k]]
   std::vector<int> column_of;  // per q entry: its column in the chain, or -1
+  std::vector<int> path;       // links from the root to the tip frame's link (FK along the chain)
 
   int size() const { return static_cast<int>(q_indices.size()); }
 
@@ -54,6 +56,8 @@ Chain make_chain(const Model<S>& model, const std::string& base, const std::stri
     }
   }
   check(c.size() > 0, "make_chain: no moving joint between '", base, "' and '", tip, "'");
+  for (int k = tip_link; k >= 0; k = model.parent(k)) c.path.push_back(k);
+  std::reverse(c.path.begin(), c.path.end());
   return c;
 }
 

@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "motiongen/kinematics/chain.hpp"
 #include "motiongen/kinematics/data.hpp"
 
 namespace motiongen::kinematics {
@@ -23,6 +24,43 @@ inline void rotate_about_coordinate_axis(Matrix3<S>& R, int a, S c, S s) {
   R.col(j) = c * cj - s * ci;
 }
 
+// Pose, joint value and world axis of link i from its parent's pose (already computed).
+template <class S>
+inline void update_link(const KinematicStep<S>& st, int i, Data<S>& data) {
+  const Pose<S>& X_W_p = data.X_W_link[static_cast<std::size_t>(st.parent)];
+  Pose<S>& X = data.X_W_link[static_cast<std::size_t>(i)];
+  X.R.noalias() = X_W_p.R * st.R_origin;
+  X.p.noalias() = X_W_p.R * st.p_origin;
+  X.p += X_W_p.p;
+  if (st.q_index < 0) {
+    data.joint_value[static_cast<std::size_t>(i)] = S(0);
+    data.axis_W[static_cast<std::size_t>(i)].setZero();
+    return;
+  }
+  const S v = st.multiplier * data.q(st.q_index) + st.offset;
+  data.joint_value[static_cast<std::size_t>(i)] = v;
+  Vector3<S>& a_W = data.axis_W[static_cast<std::size_t>(i)];
+  a_W.noalias() = X.R * st.axis;
+  if (st.prismatic) {
+    X.p += v * a_W;
+    return;
+  }
+  const S c = std::cos(v), s = std::sin(v);
+  if (st.axis_kind < 3) {
+    rotate_about_coordinate_axis(X.R, st.axis_kind, c, s);
+  } else {
+    // Rodrigues: Rot(a, v) = c I + s [a]x + (1 - c) a aᵀ.
+    const Vector3<S>& a = st.axis;
+    const S t = S(1) - c;
+    Matrix3<S> Ra;
+    Ra << c + a.x() * a.x() * t, a.x() * a.y() * t - a.z() * s, a.x() * a.z() * t + a.y() * s,
+        a.y() * a.x() * t + a.z() * s, c + a.y() * a.y() * t, a.y() * a.z() * t - a.x() * s,
+        a.z() * a.x() * t - a.y() * s, a.z() * a.y() * t + a.x() * s, c + a.z() * a.z() * t;
+    const Matrix3<S> R0 = X.R;
+    X.R.noalias() = R0 * Ra;
+  }
+}
+
 }  // namespace detail
 
 /// Computes the pose of every link and frame at configuration q (size nq). Allocation-free.
@@ -33,47 +71,9 @@ void forward_kinematics(const Model<S>& model, Data<S>& data, const Eigen::Matri
   data.q = q;
   check_finite(data.q, "forward_kinematics: q");
   const int n = model.num_links();
-  const KinematicStep<S>* steps = model.steps().data();
-  Pose<S>* X_W = data.X_W_link.data();
-  Vector3<S>* axis_W = data.axis_W.data();
-  S* values = data.joint_value.data();
-  X_W[0] = Pose<S>{};
-  axis_W[0].setZero();
-  for (int i = 1; i < n; ++i) {
-    const KinematicStep<S>& st = steps[i];
-    const Pose<S>& X_W_p = X_W[st.parent];
-    Pose<S>& X = X_W[i];
-    X.R.noalias() = X_W_p.R * st.R_origin;
-    X.p.noalias() = X_W_p.R * st.p_origin;
-    X.p += X_W_p.p;
-    if (st.q_index < 0) {
-      values[i] = S(0);
-      axis_W[i].setZero();
-      continue;
-    }
-    const S v = st.multiplier * data.q(st.q_index) + st.offset;
-    values[i] = v;
-    Vector3<S>& a_W = axis_W[i];
-    a_W.noalias() = X.R * st.axis;
-    if (st.prismatic) {
-      X.p += v * a_W;
-      continue;
-    }
-    const S c = std::cos(v), s = std::sin(v);
-    if (st.axis_kind < 3) {
-      detail::rotate_about_coordinate_axis(X.R, st.axis_kind, c, s);
-    } else {
-      // Rodrigues: Rot(a, v) = c I + s [a]x + (1 - c) a aᵀ.
-      const Vector3<S>& a = st.axis;
-      const S t = S(1) - c;
-      Matrix3<S> Ra;
-      Ra << c + a.x() * a.x() * t, a.x() * a.y() * t - a.z() * s, a.x() * a.z() * t + a.y() * s,
-          a.y() * a.x() * t + a.z() * s, c + a.y() * a.y() * t, a.y() * a.z() * t - a.x() * s,
-          a.z() * a.x() * t - a.y() * s, a.z() * a.y() * t + a.x() * s, c + a.z() * a.z() * t;
-      const Matrix3<S> R0 = X.R;
-      X.R.noalias() = R0 * Ra;
-    }
-  }
+  data.X_W_link[0] = Pose<S>{};
+  data.axis_W[0].setZero();
+  for (int i = 1; i < n; ++i) detail::update_link(model.steps()[static_cast<std::size_t>(i)], i, data);
   for (int f = 0; f < n; ++f) data.X_W_frame[static_cast<std::size_t>(f)] = data.X_W_link[static_cast<std::size_t>(f)];
   for (int f = n; f < model.num_frames(); ++f) {
     const Frame<S>& fr = model.frame(f);
@@ -83,6 +83,28 @@ void forward_kinematics(const Model<S>& model, Data<S>& data, const Eigen::Matri
     X.p.noalias() = X_W_l.R * fr.placement.p;
     X.p += X_W_l.p;
   }
+}
+
+/// FK along one chain only: the links from the root to the chain's tip and the tip frame (other
+/// links and frames keep their previous values). What IK needs per iteration.
+template <class S, class Derived>
+void forward_kinematics(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<Derived>& q, const Chain& chain) {
+  check_data(model, data, "forward_kinematics");
+  check_size(q.size(), model.nq(), "forward_kinematics: q");
+  check_size(static_cast<Eigen::Index>(chain.column_of.size()), model.nq(), "forward_kinematics: chain (made for another model)");
+  data.q = q;
+  check_finite(data.q, "forward_kinematics: q");
+  data.X_W_link[0] = Pose<S>{};
+  data.axis_W[0].setZero();
+  for (std::size_t k = 1; k < chain.path.size(); ++k)
+    detail::update_link(model.steps()[static_cast<std::size_t>(chain.path[k])], chain.path[k], data);
+  const int f = chain.tip_frame;
+  const Frame<S>& fr = model.frame(f);
+  const Pose<S>& X_W_l = data.X_W_link[static_cast<std::size_t>(fr.link)];
+  Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(f)];
+  X.R.noalias() = X_W_l.R * fr.placement.R;
+  X.p.noalias() = X_W_l.R * fr.placement.p;
+  X.p += X_W_l.p;
 }
 
 /// Pose of frame f from the last forward_kinematics call.

@@ -1,0 +1,354 @@
+// Inverse kinematics by selectively damped least squares (Buss & Kim 2005, "Selectively damped
+// least squares for inverse kinematics", J. Graphics Tools 10(3)), with damped least squares and
+// the pseudo-inverse behind the same interface for comparison.
+//
+// One SDLS iteration (the paper's algorithm, not Bullet's rescaled variant):
+//   1. e = pose_error(target, FK(q)), weighted per block; each block clamped in norm to
+//      max_position_step / max_rotation_step (the paper's target clamping).
+//   2. J = Σ σ_i u_i v_iᵀ (weighted chain Jacobian). The singular system comes from the 6 x 6
+//      Gram matrix J Jᵀ = U Σ² Uᵀ (fixed size: no allocation), v_i = Jᵀ u_i / σ_i; singular values
+//      below sqrt(ε)·σ_max are treated as zero.
+//   3. For each σ_i: α_i = u_iᵀ e; N_i = Σ_blocks ‖u_i,block‖ (position and orientation are the
+//      paper's "end effectors", two 3-blocks); M_i = σ_i⁻¹ Σ_j |v_ji| ρ_j with
+//      ρ_j = Σ_blocks ‖J_block,j‖; γ_i = min(1, N_i/M_i)·γ_max;
+//      φ_i = ClampMaxAbs(σ_i⁻¹ α_i v_i, γ_i).
+//   4. Δq = ClampMaxAbs(Σ φ_i, γ_max) (ClampMaxAbs scales the whole vector, keeping direction).
+//   5. q ← q + Δq, then projected onto the joint limits (a documented projection, counted in
+//      IkResult::limit_projections).
+// DLS: Δq = Σ σ_i/(σ_i² + λ²) α_i v_i, ClampMaxAbs to max_dls_step; pseudo-inverse: σ_i⁻¹ α_i v_i
+// for σ_i ≥ pinv_threshold·σ_max, ClampMaxAbs to max_pinv_step (Buss's code: λ ad hoc, 45° and 5°).
+//
+// Convergence: every component of the (unweighted) pose error of an active block below
+// `tolerance` (x, y, z in m; the rotation vector's components in rad, the TRAC-IK/KDL criterion),
+// with q within limits. Restarts: an attempt ends when the error has not improved by 1 % over
+// `stall_iterations` iterations; with restarts left, q is redrawn uniformly within the limits from
+// Rng(seed). The result is the best configuration reached over all attempts. With restarts = 0
+// the solve is deterministic in q_seed alone. Neither sdls_solve nor sdls_step allocates: their
+// buffers live in the IkResult's workspace (sized once for the model).
+#pragma once
+
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+#include "motiongen/core/rng.hpp"
+#include "motiongen/core/so3.hpp"
+#include "motiongen/kinematics/forward_kinematics.hpp"
+#include "motiongen/kinematics/jacobian.hpp"
+
+namespace motiongen::kinematics {
+
+enum class IkMethod { kSdls, kDls, kPseudoInverse };
+
+inline const char* to_string(IkMethod m) {
+  return m == IkMethod::kSdls ? "SDLS" : m == IkMethod::kDls ? "DLS" : "pseudo-inverse";
+}
+
+/// A pose target for a chain's tip, in the root frame. A block with weight 0 is inactive
+/// (position-only or orientation-only targets).
+template <class S = double>
+struct IkTarget {
+  Vector3<S> p = Vector3<S>::Zero();
+  Matrix3<S> R = Matrix3<S>::Identity();
+  S position_weight = S(1);
+  S orientation_weight = S(1);
+
+  static IkTarget from_pose(const Pose<S>& X) { return IkTarget{X.p, X.R, S(1), S(1)}; }
+};
+
+template <class S = double>
+struct IkOptions {
+  IkMethod method = IkMethod::kSdls;
+  int max_iterations = 500;       // over all attempts
+  double time_budget_s = 0.0;     // 0: none (tests use iteration budgets only)
+  int restarts = 0;               // seeded random restarts after a stalled attempt
+  std::uint64_t seed = 0;         // of the restart draws
+  int stall_iterations = 20;      // an attempt stalls without 1 % improvement over this many iterations
+  S tolerance = S(1e-5);          // per error component (m, rad)
+  S gamma_max = S(M_PI / 4);      // SDLS: largest joint step, rad (Buss & Kim)
+  S max_position_step = S(0.2);   // target clamping, m
+  S max_rotation_step = S(0.5);   // target clamping, rad
+  S dls_lambda = S(0.05);         // DLS damping (ad hoc, as DLS needs)
+  S max_dls_step = S(M_PI / 4);
+  S pinv_threshold = S(0.01);     // relative singular value cut-off for the pseudo-inverse
+  S max_pinv_step = S(5 * M_PI / 180);
+};
+
+enum class IkStatus { kConverged, kIterationBudget, kTimeBudget, kStalled };
+
+inline const char* to_string(IkStatus s) {
+  switch (s) {
+    case IkStatus::kConverged: return "converged";
+    case IkStatus::kIterationBudget: return "iteration budget reached";
+    case IkStatus::kTimeBudget: return "time budget reached";
+    case IkStatus::kStalled: return "stalled (no restarts left)";
+  }
+  return "unknown";
+}
+
+/// Scratch for the solvers, sized once for a model (one per thread; IkResult carries one).
+template <class S = double>
+struct IkWorkspace {
+  explicit IkWorkspace(const Model<S>& model)
+      : J(Matrix6X<S>::Zero(6, model.nq())),
+        V(MatrixX<S>::Zero(model.nq(), 6)),
+        dq(VectorX<S>::Zero(model.nq())),
+        phi(VectorX<S>::Zero(model.nq())),
+        rho(VectorX<S>::Zero(model.nq())),
+        q(VectorX<S>::Zero(model.nq())),
+        lower(model.lower_limits()),
+        upper(model.upper_limits()) {}
+
+  Matrix6X<S> J;  // weighted chain Jacobian in its first chain.size() columns
+  MatrixX<S> V;   // right singular vectors (chain.size() x 6)
+  VectorX<S> dq, phi, rho, q;
+  VectorX<S> lower, upper;
+  Eigen::SelfAdjointEigenSolver<Matrix6<S>> eig{6};
+};
+
+template <class S = double>
+struct IkResult {
+  explicit IkResult(const Model<S>& model) : q(VectorX<S>::Zero(model.nq())), workspace(model) {}
+
+  bool converged = false;
+  IkStatus status = IkStatus::kIterationBudget;
+  VectorX<S> q;                            // the best configuration reached (all of q)
+  Vector6<S> error = Vector6<S>::Zero();   // pose_error(target, FK(q)), unweighted
+  S position_error = S(0);                 // ‖e_p‖, m
+  S rotation_error = S(0);                 // ‖e_R‖, rad
+  int iterations = 0;                      // over all attempts
+  int restarts_used = 0;
+  int limit_projections = 0;               // joint values projected onto their limits
+  bool iteration_budget_hit = false;
+  bool time_budget_hit = false;
+
+  /// The solver's scratch: a result reused for the next solve makes that solve allocation-free.
+  IkWorkspace<S> workspace;
+
+  void reset() {
+    converged = false;
+    status = IkStatus::kIterationBudget;
+    error.setZero();
+    position_error = rotation_error = S(0);
+    iterations = restarts_used = limit_projections = 0;
+    iteration_budget_hit = time_budget_hit = false;
+  }
+};
+
+namespace detail {
+
+template <class D>
+void clamp_max_abs(Eigen::MatrixBase<D>& w, typename D::Scalar d) {
+  const auto m = w.cwiseAbs().maxCoeff();
+  if (m > d) w *= d / m;
+}
+
+template <class S>
+Vector6<S> weighted_clamped_error(const Vector6<S>& e, const IkTarget<S>& t, const IkOptions<S>& o) {
+  Vector6<S> ew;
+  ew.template head<3>() = t.position_weight * e.template head<3>();
+  ew.template tail<3>() = t.orientation_weight * e.template tail<3>();
+  const S np = ew.template head<3>().norm(), nr = ew.template tail<3>().norm();
+  const S cp = t.position_weight * o.max_position_step, cr = t.orientation_weight * o.max_rotation_step;
+  if (np > cp && np > S(0)) ew.template head<3>() *= cp / np;
+  if (nr > cr && nr > S(0)) ew.template tail<3>() *= cr / nr;
+  return ew;
+}
+
+template <class S>
+S max_active_error(const Vector6<S>& e, const IkTarget<S>& t) {
+  S m = S(0);
+  if (t.position_weight > S(0)) m = std::max(m, e.template head<3>().cwiseAbs().maxCoeff());
+  if (t.orientation_weight > S(0)) m = std::max(m, e.template tail<3>().cwiseAbs().maxCoeff());
+  return m;
+}
+
+template <class S>
+S weighted_error_norm(const Vector6<S>& e, const IkTarget<S>& t) {
+  return std::hypot(t.position_weight * e.template head<3>().norm(), t.orientation_weight * e.template tail<3>().norm());
+}
+
+template <class S>
+void check_ik_arguments(const Model<S>& model, const Data<S>& data, const Chain& chain, const IkTarget<S>& target,
+                        const IkOptions<S>& o, const IkWorkspace<S>& ws, const char* where) {
+  check_data(model, data, where);
+  check_size(static_cast<Eigen::Index>(chain.column_of.size()), model.nq(), where, ": chain (made for another model)");
+  check_size(ws.dq.size(), model.nq(), where, ": workspace (made for another model)");
+  check_finite(target.p, where, ": target position");
+  check_finite(target.R, where, ": target rotation");
+  check(target.position_weight >= S(0) && target.orientation_weight >= S(0) &&
+            target.position_weight + target.orientation_weight > S(0),
+        where, ": target weights must be >= 0 and not both 0, got ", target.position_weight, " and ",
+        target.orientation_weight);
+  check((target.R * target.R.transpose() - Matrix3<S>::Identity()).norm() < S(1e-6) && target.R.determinant() > S(0), where,
+        ": target rotation is not a rotation matrix");
+  check(o.max_iterations >= 1, where, ": max_iterations must be >= 1, got ", o.max_iterations);
+  check(o.restarts >= 0, where, ": restarts must be >= 0, got ", o.restarts);
+  check(o.tolerance > S(0), where, ": tolerance must be positive, got ", o.tolerance);
+  check(o.gamma_max > S(0) && o.max_position_step > S(0) && o.max_rotation_step > S(0), where,
+        ": gamma_max and the step clamps must be positive");
+  check(o.time_budget_s >= 0.0, where, ": time_budget_s must be >= 0, got ", o.time_budget_s);
+}
+
+}  // namespace detail
+
+/// One iteration at ws.q (all of q): FK along the chain must be current (sdls_step computes it).
+/// Writes the step into ws.dq (chain columns; other joints 0) and returns the unweighted pose error
+/// before the step.
+template <class S>
+Vector6<S> ik_step_direction(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
+                             const IkOptions<S>& o, IkWorkspace<S>& ws) {
+  const int n = chain.size();
+  const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
+  const Vector6<S> e = pose_error(target.p, target.R, X.p, X.R);
+  const Vector6<S> ew = detail::weighted_clamped_error(e, target, o);
+  auto J = ws.J.leftCols(n);
+  chain_jacobian(model, data, chain, J);
+  J.template topRows<3>() *= target.position_weight;
+  J.template bottomRows<3>() *= target.orientation_weight;
+  ws.eig.compute(J * J.transpose());
+  const Vector6<S>& lambda = ws.eig.eigenvalues();
+  const S sigma_max = std::sqrt(std::max(lambda(5), S(0)));
+  const S cutoff = std::sqrt(std::numeric_limits<S>::epsilon()) * sigma_max;
+  ws.dq.setZero();
+  auto dq = ws.dq.head(n);
+  if (o.method == IkMethod::kSdls)
+    for (int j = 0; j < n; ++j) ws.rho(j) = J.col(j).template head<3>().norm() + J.col(j).template tail<3>().norm();
+  for (int i = 0; i < 6; ++i) {
+    const S sigma = std::sqrt(std::max(lambda(i), S(0)));
+    if (!(sigma > cutoff) || sigma == S(0)) continue;
+    const auto u = ws.eig.eigenvectors().col(i);
+    auto v = ws.V.col(i).head(n);
+    v.noalias() = J.transpose() * u / sigma;
+    const S alpha = u.dot(ew);
+    switch (o.method) {
+      case IkMethod::kSdls: {
+        const S N = u.template head<3>().norm() + u.template tail<3>().norm();
+        const S M = v.cwiseAbs().dot(ws.rho.head(n)) / sigma;
+        const S gamma = std::min(S(1), N / M) * o.gamma_max;
+        auto phi = ws.phi.head(n);
+        phi = (alpha / sigma) * v;
+        detail::clamp_max_abs(phi, gamma);
+        dq += phi;
+        break;
+      }
+      case IkMethod::kDls: dq += (sigma / (sigma * sigma + o.dls_lambda * o.dls_lambda) * alpha) * v; break;
+      case IkMethod::kPseudoInverse:
+        if (sigma >= o.pinv_threshold * sigma_max) dq += (alpha / sigma) * v;
+        break;
+    }
+  }
+  const S max_step = o.method == IkMethod::kSdls ? o.gamma_max : o.method == IkMethod::kDls ? o.max_dls_step : o.max_pinv_step;
+  detail::clamp_max_abs(dq, max_step);
+  return e;
+}
+
+/// One IK iteration from q (all of q, updated in place): FK along the chain, the step, the joint
+/// limit projection. Returns the number of joints projected onto a limit. Uses result's workspace
+/// only (the result's other fields are untouched). Allocation-free.
+template <class S, class DQ>
+int sdls_step(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
+              const Eigen::MatrixBase<DQ>& q_io, const IkOptions<S>& options, IkResult<S>& result) {
+  auto& q = const_cast<Eigen::MatrixBase<DQ>&>(q_io);
+  IkWorkspace<S>& ws = result.workspace;
+  detail::check_ik_arguments(model, data, chain, target, options, ws, "sdls_step");
+  check_size(q.size(), model.nq(), "sdls_step: q");
+  forward_kinematics(model, data, q, chain);
+  ik_step_direction(model, data, chain, target, options, ws);
+  int projected = 0;
+  for (int k = 0; k < chain.size(); ++k) {
+    const int i = chain.q_indices[static_cast<std::size_t>(k)];
+    S v = q(i) + ws.dq(k);
+    if (v < ws.lower(i)) v = ws.lower(i), ++projected;
+    if (v > ws.upper(i)) v = ws.upper(i), ++projected;
+    q(i) = v;
+  }
+  return projected;
+}
+
+/// Solves for the chain's tip reaching `target`, starting from q_seed (all of q; joints outside the
+/// chain are kept). See the file comment for the method, convergence, restarts and budgets.
+template <class S, class DQ>
+void sdls_solve(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
+                const Eigen::MatrixBase<DQ>& q_seed, const IkOptions<S>& options, IkResult<S>& result) {
+  IkWorkspace<S>& ws = result.workspace;
+  detail::check_ik_arguments(model, data, chain, target, options, ws, "sdls_solve");
+  check_size(q_seed.size(), model.nq(), "sdls_solve: q_seed");
+  check_size(result.q.size(), model.nq(), "sdls_solve: result.q (made for another model)");
+  ws.q = q_seed;
+  check_finite(ws.q, "sdls_solve: q_seed");
+  for (int k = 0; k < chain.size(); ++k) {
+    const int i = chain.q_indices[static_cast<std::size_t>(k)];
+    check(ws.q(i) >= ws.lower(i) && ws.q(i) <= ws.upper(i), "sdls_solve: seed of joint '", model.joint_name(i), "' (",
+          ws.q(i), ") is outside its limits [", ws.lower(i), ", ", ws.upper(i), "]");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Rng rng(options.seed);
+  result.reset();
+  result.q = ws.q;
+  S best = std::numeric_limits<S>::infinity();
+  S attempt_best = best;
+  int attempt_best_iter = 0, attempt_iter = 0;
+  for (int it = 0;; ++it) {
+    forward_kinematics(model, data, ws.q, chain);
+    const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
+    const Vector6<S> e = pose_error(target.p, target.R, X.p, X.R);
+    const S norm = detail::weighted_error_norm(e, target);
+    if (norm < best) {
+      best = norm;
+      result.q = ws.q;
+      result.error = e;
+    }
+    if (detail::max_active_error(e, target) < options.tolerance) {
+      result.converged = true;
+      result.status = IkStatus::kConverged;
+      break;
+    }
+    if (it >= options.max_iterations) {
+      result.iteration_budget_hit = true;
+      result.status = IkStatus::kIterationBudget;
+      break;
+    }
+    if (options.time_budget_s > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > options.time_budget_s) {
+      result.time_budget_hit = true;
+      result.status = IkStatus::kTimeBudget;
+      break;
+    }
+    if (norm < S(0.99) * attempt_best) {
+      attempt_best = norm;
+      attempt_best_iter = attempt_iter;
+    }
+    if (attempt_iter - attempt_best_iter >= options.stall_iterations) {
+      if (result.restarts_used >= options.restarts) {
+        result.status = IkStatus::kStalled;
+        break;
+      }
+      ++result.restarts_used;
+      for (int k = 0; k < chain.size(); ++k) {
+        const int i = chain.q_indices[static_cast<std::size_t>(k)];
+        const S lo = std::isfinite(ws.lower(i)) ? ws.lower(i) : S(-M_PI), hi = std::isfinite(ws.upper(i)) ? ws.upper(i) : S(M_PI);
+        ws.q(i) = static_cast<S>(rng.uniform(lo, hi));
+      }
+      attempt_best = std::numeric_limits<S>::infinity();
+      attempt_iter = attempt_best_iter = 0;
+      ++result.iterations;
+      continue;
+    }
+    ik_step_direction(model, data, chain, target, options, ws);
+    for (int k = 0; k < chain.size(); ++k) {
+      const int i = chain.q_indices[static_cast<std::size_t>(k)];
+      S v = ws.q(i) + ws.dq(k);
+      if (v < ws.lower(i)) v = ws.lower(i), ++result.limit_projections;
+      if (v > ws.upper(i)) v = ws.upper(i), ++result.limit_projections;
+      ws.q(i) = v;
+    }
+    ++result.iterations;
+    ++attempt_iter;
+  }
+  result.position_error = result.error.template head<3>().norm();
+  result.rotation_error = result.error.template tail<3>().norm();
+}
+
+}  // namespace motiongen::kinematics
