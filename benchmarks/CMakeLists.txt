@@ -14,6 +14,9 @@ endfunction()
 
 # ---- benchmarks (each block owned by one module) ----
 
+# ---- nn (learning core) ----
+motiongen_add_benchmark(bench_nn_core SOURCES bench_nn_core.cpp)
+# ---- end nn ----
 
 # ---- kinematics ----
 if(TARGET motiongen_urdf AND orocos_kdl_FOUND)

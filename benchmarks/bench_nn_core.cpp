@@ -1,0 +1,119 @@
+// Benchmarks of the learning core's hot kernels (issue 6; shapes from the thesis and dynoNet-notes):
+//   * LTI forward + backward, B = 32 sequences x T = 90 steps, 56 -> 14 channels, n_b = n_a = 2
+//     (the DWH first block), float and double; dynoNet's PyTorch layer took ~150-225 ms CPU for
+//     this shape with n_b = 3 (dynoNet-notes 3), so n_b = 3 is measured too;
+//   * MLP 42 -> 64 -> 32 -> 14 forward + backward, batch 32;
+//   * one Adam step on the FIN-DWH parameter vector (13,380 parameters);
+//   * FIN-DWH inference for one 90-step trajectory (thesis: 0.085 s on an i7-6700HQ).
+#include <benchmark/benchmark.h>
+
+#include "motiongen/nn/models.hpp"
+#include "motiongen/nn/network.hpp"
+#include "motiongen/nn/optimizer.hpp"
+
+namespace {
+
+using namespace motiongen;
+using namespace motiongen::nn;
+
+template <class S>
+Mat<S> pool(Index rows, Index cols, std::uint64_t seed) {
+  Rng rng(seed);
+  Mat<S> m(rows, cols);
+  rng.fill_normal(m);
+  return m;
+}
+
+template <class S>
+void BM_LtiForwardBackward(benchmark::State& state) {
+  const Index n_b = state.range(0);
+  const Lti<S> l(56, 14, n_b, 2);
+  const Shape s{90, 32};
+  Rng rng(1);
+  Vec<S> p(l.param_size()), g = Vec<S>::Zero(l.param_size());
+  l.init(p, rng);
+  auto ws = l.make_workspace(s);
+  const Mat<S> x = pool<S>(56, s.cols(), 2), dy = pool<S>(14, s.cols(), 3);
+  Mat<S> y(14, s.cols()), dx(56, s.cols());
+  for (auto _ : state) {
+    l.forward(p, x, y, ws);
+    l.backward(p, ws, dy, dx, 0, g);
+    benchmark::DoNotOptimize(dx.data());
+    benchmark::DoNotOptimize(g.data());
+  }
+  state.counters["MAC/s"] = benchmark::Counter(
+      static_cast<double>(s.cols() * 56 * 14 * (3 * (n_b + 2))) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LtiForwardBackward<float>)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LtiForwardBackward<double>)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+template <class S>
+void BM_MlpForwardBackward(benchmark::State& state) {
+  Network net(make_mlp<S>());
+  Rng rng(1);
+  net.init(rng);
+  auto ws = net.make_workspace(Shape{1, 32});
+  const Mat<S> x = pool<S>(42, 32, 2), dy = pool<S>(14, 32, 3);
+  Mat<S> y(14, 32);
+  for (auto _ : state) {
+    net.forward(x, y, ws);
+    net.backward(ws, dy);
+    benchmark::DoNotOptimize(net.grads().data());
+  }
+}
+BENCHMARK(BM_MlpForwardBackward<float>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MlpForwardBackward<double>)->Unit(benchmark::kMicrosecond);
+
+template <class S>
+void BM_AdamStep(benchmark::State& state) {
+  const Index n = make_fin_dwh<S>().param_size();
+  Vec<S> p = pool<S>(n, 1, 1), g = pool<S>(n, 1, 2);
+  Adam<S> adam(n);
+  for (auto _ : state) {
+    adam.step(p, g, 1e-4);
+    benchmark::DoNotOptimize(p.data());
+  }
+}
+BENCHMARK(BM_AdamStep<float>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AdamStep<double>)->Unit(benchmark::kMicrosecond);
+
+template <class S>
+void BM_FinDwhInference90(benchmark::State& state) {
+  Network net(make_fin_dwh<S>());
+  Rng rng(1);
+  net.init(rng);
+  auto ws = net.make_workspace(Shape{90, 1});
+  const Mat<S> x = pool<S>(42, 90, 2);
+  Mat<S> y(14, 90);
+  for (auto _ : state) {
+    net.forward(x, y, ws);
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK(BM_FinDwhInference90<float>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FinDwhInference90<double>)->Unit(benchmark::kMicrosecond);
+
+// dynoNet's EMPS model on the whole 24,841-step record (B = 1), one training iteration: the
+// long-single-sequence case (dynoNet-notes 2: "1900 seconds" for its EMPS training run).
+void BM_EmpsModelIteration(benchmark::State& state) {
+  using S = double;
+  Network net(Sequential(Lti<S>(1, 20, 4, 3, 1), Linear<S>(20, 20), Tanh<S>(20), Linear<S>(20, 1),
+                         Lti<S>::integrator(1, 1e-3)));
+  Rng rng(1);
+  net.init(rng);
+  const Shape s{24841, 1};
+  auto ws = net.make_workspace(s);
+  const Mat<S> x = pool<S>(1, s.cols(), 2), dy = pool<S>(1, s.cols(), 3);
+  Mat<S> y(1, s.cols());
+  for (auto _ : state) {
+    net.forward(x, y, ws);
+    net.backward(ws, dy);
+    benchmark::DoNotOptimize(net.grads().data());
+  }
+}
+BENCHMARK(BM_EmpsModelIteration)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

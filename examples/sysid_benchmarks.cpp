@@ -1,0 +1,355 @@
+// Validation of motiongen::nn on real measured system-identification benchmarks (issue 6):
+// dynoNet's paper architectures (Forgione & Piga 2021) built from motiongen's layers, trained with
+// Adam on the simulation-error MSE, scored on the official test splits beside dynoNet's figures.
+//
+//   EMPS            G(1->20, 3rd order: n_b=4, n_a=3, n_k=1) -> F(20->20 tanh->1) -> integrator
+//                   test: RMSE in mm from sample 20 of DATA_EMPS_PULSES (official), fit %
+//   Bouc-Wen        G(1->8, 3rd) -> F(8->20->4) -> G(4->4, 3rd) -> F(4->20->1)  +  G(1->1, 2nd)
+//                   trained on the 5 periods of train.h5 as a batch of 5 sequences (first 300
+//                   steps of each excluded: the model starts at rest); the test multisine is one
+//                   steady-state period, so it is simulated twice and the second period is scored
+//   Cascaded tanks  Wiener-Hammerstein G(1->4) -> F(4->20->4) -> G(4->1), steady-state initial
+//                   state (the records start from an unknown steady level); the last quarter of
+//                   the estimation record is a validation window for early stopping (the set is
+//                   small and overfits); RMSE from sample 5 (Beintema's loader)
+// The data stay outside the repository: --data DIR (or $MOTIONGEN_DATA_DIR); a missing folder
+// exits with code 77 so ctest reports SKIPPED.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/cli.hpp"
+#include "motiongen/nn/loss.hpp"
+#include "motiongen/nn/models.hpp"
+#include "motiongen/nn/network.hpp"
+#include "motiongen/nn/optimizer.hpp"
+#include "motiongen/nn/standardize.hpp"
+#include "motiongen/nn/training.hpp"
+#include "sysid/data.hpp"
+
+namespace {
+
+using namespace motiongen;
+using namespace motiongen::nn;
+namespace fs = std::filesystem;
+namespace sysid = motiongen::examples::sysid;
+double g_lr_override = 0.0;  // --lr
+std::string g_emps_model = "paper";  // --emps-model
+using S = double;  // EMPS's 24,841 steps through an integrator: double, as the issue asks
+
+Mat<S> row_of(const std::vector<double>& v, std::size_t n = 0) {
+  if (n == 0) n = v.size();
+  Mat<S> m(1, static_cast<Index>(n));
+  for (std::size_t k = 0; k < n; ++k) m(0, static_cast<Index>(k)) = v[k];
+  return m;
+}
+
+/// Time-major batch of B consecutive chunks of length T: column t*B + b = sample b*T + t.
+Mat<S> chunks(const Mat<S>& x, Index T, Index B) {
+  Mat<S> out(1, T * B);
+  for (Index b = 0; b < B; ++b)
+    for (Index t = 0; t < T; ++t) out(0, t * B + b) = x(0, b * T + t);
+  return out;
+}
+
+struct Result {
+  std::string name;
+  Index params = 0;
+  long iterations = 0;
+  double train_seconds = 0, fit_train_initial = 0, fit_train = 0, fit_test = 0, rmse_test = 0;
+  std::string rmse_unit;
+  bool stable = true;
+  std::string published, published_rmse;
+  std::vector<double> loss_history;
+};
+
+/// Trains `net` on (u, y) with shape `s`, the loss excluding the first `skip` steps of each
+/// sequence and normalized by the target's variance; returns losses, one per iteration.
+/// With val_from < T, steps [val_from, T) are a validation window left out of the loss: the
+/// parameters with the best validation loss are kept (early stopping, patience in iterations).
+template <class Net>
+std::vector<double> train(Net& net, const Mat<S>& u, const Mat<S>& y, Shape s, Index skip, long iters, double lr,
+                          double& seconds, Index val_from = -1, int patience = 200) {
+  if (val_from < 0) val_from = s.steps;
+  EarlyStopping stop(patience);
+  Vec<S> best = net.params();
+  auto ws = net.make_workspace(s);
+  Mat<S> yhat(1, s.cols()), dy(1, s.cols());
+  const double var = (y.array() - y.mean()).square().mean();
+  const Index n_valid = (val_from - skip) * s.batch;
+  if (g_lr_override > 0) lr = g_lr_override;
+  Adam<S> adam(net.param_size());
+  const Vec<S> mask = net.trainable_mask();
+  std::vector<double> hist;
+  Stopwatch sw;
+  for (long it = 0; it < iters; ++it) {
+    net.forward(u, yhat, ws);
+    double loss = 0, val = 0;
+    for (Index j = 0; j < s.cols(); ++j) {
+      const Index t = j / s.batch;
+      const bool in = t >= skip && t < val_from;
+      const double e = yhat(0, j) - y(0, j);
+      if (t >= val_from) val += e * e;
+      loss += in ? e * e : 0.0;
+      dy(0, j) = in ? 2.0 * e / (var * static_cast<double>(n_valid)) : 0.0;
+    }
+    loss /= var * static_cast<double>(n_valid);
+    hist.push_back(loss);
+    if (val_from < s.steps) {
+      if (stop.update(val)) best = net.params();
+      if (stop.should_stop()) break;
+    }
+    net.zero_grad();
+    net.backward(ws, dy);
+    clip_grad_norm(net.grads(), 10.0);
+    adam.step(net.params(), net.grads(), it < iters * 4 / 5 ? lr : lr * 0.2, &mask);
+    if (iters >= 10 && (it + 1) % (iters / 10) == 0)
+      std::printf("  %s\n", progress_line(it + 1, iters, loss, std::nan(""), sw.seconds()).c_str());
+  }
+  seconds = sw.seconds();
+  if (val_from < s.steps) {
+    net.params() = best;
+    std::printf("  early stopping: best validation at iteration %d of %zu\n", stop.best_epoch(), hist.size());
+  }
+  return hist;
+}
+
+template <class Net>
+Mat<S> simulate(const Net& net, const Mat<S>& u, Shape s) {
+  auto ws = net.make_workspace(s);
+  Mat<S> y(1, s.cols());
+  net.forward(u, y, ws);
+  return y;
+}
+
+template <class Net>
+bool all_stable(const Net& net) {
+  bool ok = true;
+  for (const auto& r : stability_report(net.layer(), net.params())) {
+    std::printf("  stability: %s\n", r.message.c_str());
+    ok = ok && r.stable;
+  }
+  return ok;
+}
+
+void write_series(const fs::path& p, const Mat<S>& y, const Mat<S>& yhat) {
+  std::ofstream f(p);
+  f << "k,y,y_hat\n";
+  f.precision(10);
+  for (Index k = 0; k < y.cols(); ++k) f << k << "," << y(0, k) << "," << yhat(0, k) << "\n";
+}
+
+double g_lti_init = 0.01;  // --lti-init (dynoNet: 0.01)
+Lti<S> g(Index in, Index out, Index nb, Index na, Index nk = 0, InitialState ic = InitialState::kRest) {
+  return Lti<S>(in, out, nb, na, nk, ic, g_lti_init);
+}
+Sequential<Linear<S>, Tanh<S>, Linear<S>> f_nn(Index in, Index hidden, Index out) {
+  return Sequential(Linear<S>(in, hidden), Tanh<S>(hidden), Linear<S>(hidden, out));
+}
+
+template <class Model>
+Result fit_emps(Model model, const Mat<S>& u, const Mat<S>& y, const Mat<S>& ut, const Mat<S>& yt,
+                const examples::Options& opt, long iters) {
+  Network net(std::move(model));
+  Rng rng(opt.seed);
+  net.init(rng);
+  net.layer().template layer<0>().fit(net.params().head(2), u);
+  const Shape s{u.cols(), 1}, st{ut.cols(), 1};
+  Result r;
+  r.name = "EMPS";
+  r.params = net.param_size();
+  r.fit_train_initial = fit_index<S>(simulate(net, u, s), y);
+  r.loss_history = train(net, u, y, s, 0, iters, 1e-3, r.train_seconds);
+  r.iterations = static_cast<long>(r.loss_history.size());
+  r.fit_train = fit_index<S>(simulate(net, u, s), y);
+  const Mat<S> yh = simulate(net, ut, st);
+  r.fit_test = fit_index<S>(yh, yt);
+  r.rmse_test = 1000.0 * rmse<S>(yh.rightCols(yh.cols() - 20), yt.rightCols(yt.cols() - 20));
+  r.rmse_unit = "mm (test, from sample 20)";
+  r.published = "96.8 % (dynoNet; possibly the training record)";
+  r.published_rmse = "2.64 mm (dynoNet)";
+  r.stable = all_stable(net);
+  write_series(opt.out / "emps_test.csv", yt, yh);
+  return r;
+}
+
+Result run_emps(const fs::path& dir, const examples::Options& opt, long iters) {
+  const auto tr = sysid::read_csv(dir / "emps_train.csv"), te = sysid::read_csv(dir / "emps_test.csv");
+  const Mat<S> u = row_of(sysid::column(tr, "vir", dir)), y = row_of(sysid::column(tr, "qm", dir));
+  const Mat<S> ut = row_of(sysid::column(te, "vir", dir)), yt = row_of(sysid::column(te, "qm", dir));
+  const auto& t = sysid::column(tr, "t", dir);
+  const double ts = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  // Paper: G(1->20, 3rd order) -> F(20->1) -> integrator. The repository's script instead puts a
+  // second G after F: G(1->10, 2nd) -> F(10->5) -> G(5->1, 2nd) -> integrator (--emps-model repo).
+  if (g_emps_model == "repo")
+    return fit_emps(Sequential(Standardize<S>(1), g(1, 10, 3, 2, 1), f_nn(10, 20, 5), g(5, 1, 3, 2),
+                               Lti<S>::integrator(1, ts)),
+                    u, y, ut, yt, opt, iters);
+  check(g_emps_model == "paper", "--emps-model must be 'paper' or 'repo', got '", g_emps_model, "'");
+  return fit_emps(Sequential(Standardize<S>(1), g(1, 20, 4, 3, 1), f_nn(20, 20, 1), Lti<S>::integrator(1, ts)), u, y,
+                  ut, yt, opt, iters);
+}
+
+Result run_bouc_wen(const fs::path& dir, const examples::Options& opt, long iters) {
+  const auto tr = sysid::read_csv(dir / "bw_train_multisine.csv"), te = sysid::read_csv(dir / "bw_test_multisine.csv");
+  const Mat<S> u = row_of(sysid::column(tr, "u", dir)), y = row_of(sysid::column(tr, "y", dir));
+  const Mat<S> ut = row_of(sysid::column(te, "u", dir)), yt = row_of(sysid::column(te, "y", dir));
+  const Index P = 8192, B = u.cols() / P;
+  using Branch1 = Sequential<Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>, Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>>;
+  Network net(Sequential(Standardize<S>(1),
+                         Sum(Branch1(g(1, 8, 4, 3), f_nn(8, 20, 4), g(4, 4, 4, 3), f_nn(4, 20, 1)), g(1, 1, 3, 2)),
+                         Standardize<S>(1, Standardize<S>::Direction::kInverse)));
+  Rng rng(opt.seed);
+  net.init(rng);
+  const Index n = net.param_size();
+  net.layer().layer<0>().fit(net.params().head(2), u);
+  net.layer().layer<2>().fit(net.params().tail(2), y);
+  const Shape s{P, B}, st{2 * P, 1};
+  const Mat<S> ub = chunks(u, P, B), yb = chunks(y, P, B);
+  Mat<S> ut2(1, 2 * P);
+  ut2 << ut, ut;
+  Result r;
+  r.name = "Bouc-Wen";
+  r.params = n;
+  r.iterations = iters;
+  r.fit_train_initial = fit_index<S>(simulate(net, ub, s), yb);
+  r.loss_history = train(net, ub, yb, s, 300, iters, 5e-3, r.train_seconds);
+  r.iterations = static_cast<long>(r.loss_history.size());
+  r.fit_train = fit_index<S>(simulate(net, ub, s), yb);
+  const Mat<S> yh = simulate(net, ut2, st).rightCols(P);
+  r.fit_test = fit_index<S>(yh, yt);
+  r.rmse_test = rmse<S>(yh, yt);
+  r.rmse_unit = "m (test multisine)";
+  r.published = "93.2 % (dynoNet)";
+  r.published_rmse = "4.52e-5 m (dynoNet); PNLSS 1.87e-5, NFIR 16.3e-5";
+  r.stable = all_stable(net);
+  write_series(opt.out / "bouc_wen_test.csv", yt, yh);
+  return r;
+}
+
+Result run_tanks(const fs::path& dir, const examples::Options& opt, long iters) {
+  const auto d = sysid::read_csv(dir / "dataBenchmark.csv");
+  const Mat<S> u = row_of(sysid::column(d, "uEst", dir)), y = row_of(sysid::column(d, "yEst", dir));
+  const Mat<S> ut = row_of(sysid::column(d, "uVal", dir)), yt = row_of(sysid::column(d, "yVal", dir));
+  const auto ic = InitialState::kSteadyState;
+  Network net(Sequential(Standardize<S>(1), g(1, 4, 3, 2, 0, ic), f_nn(4, 20, 4), g(4, 1, 3, 2, 0, ic),
+                         Standardize<S>(1, Standardize<S>::Direction::kInverse)));
+  Rng rng(opt.seed);
+  net.init(rng);
+  net.layer().layer<0>().fit(net.params().head(2), u);
+  net.layer().layer<4>().fit(net.params().tail(2), y);
+  const Shape s{u.cols(), 1};
+  Result r;
+  r.name = "Cascaded tanks";
+  r.params = net.param_size();
+  r.iterations = iters;
+  r.fit_train_initial = fit_index<S>(simulate(net, u, s), y);
+  // Last quarter of the estimation record = validation window for early stopping.
+  r.loss_history = train(net, u, y, s, 0, iters, 5e-3, r.train_seconds, u.cols() * 3 / 4, 300);
+  r.iterations = static_cast<long>(r.loss_history.size());
+  r.fit_train = fit_index<S>(simulate(net, u, s), y);
+  const Mat<S> yh = simulate(net, ut, s);
+  r.fit_test = fit_index<S>(yh, yt);
+  r.rmse_test = rmse<S>(yh.rightCols(yh.cols() - 5), yt.rightCols(yt.cols() - 5));
+  r.rmse_unit = "V (test, from sample 5)";
+  r.published = "- (no dynoNet result)";
+  r.published_rmse = "0.34 V NL-SS; 0.18 V grey-box; 0.75 V BLA";
+  r.stable = all_stable(net);
+  write_series(opt.out / "cascaded_tanks_test.csv", yt, yh);
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto opt = examples::parse_options(
+      argc, argv, "sysid_benchmarks",
+      "Trains dynoNet's benchmark architectures built from motiongen::nn on EMPS, Bouc-Wen and Cascaded Tanks\n"
+      "and prints fit and RMSE on the official test splits beside dynoNet's published figures.",
+      {{"data", "folder with emps/, bouc_wen/, cascaded_tanks/ (default $MOTIONGEN_DATA_DIR)", ""},
+       {"iters", "Adam iterations per dataset (default: full EMPS 10000, Bouc-Wen 5000, tanks 2000; quick 600; smoke 200)", ""},
+       {"datasets", "comma-separated subset of emps,bouc_wen,tanks", "emps,bouc_wen,tanks"},
+       {"lr", "Adam learning rate for every dataset (default: per dataset)", ""},
+       {"emps-model", "EMPS architecture: paper (G-F-integrator) or repo (G-F-G-integrator)", "paper"},
+       {"lti-init", "range of the uniform initialization of LTI coefficients", "0.01"}});
+  g_lti_init = std::stod(opt.extra["lti-init"]);
+  g_emps_model = opt.extra["emps-model"];
+  const std::string which = "," + opt.extra["datasets"] + ",";
+  auto wanted = [&](const char* name) { return which.find(std::string(",") + name + ",") != std::string::npos; };
+  g_lr_override = opt.extra["lr"].empty() ? 0.0 : std::stod(opt.extra["lr"]);
+  fs::path data = opt.extra["data"];
+  if (data.empty()) {
+    const char* env = std::getenv("MOTIONGEN_DATA_DIR");
+    if (env != nullptr) data = env;
+  }
+  if (data.empty() || !fs::is_directory(data / "emps") || !fs::is_directory(data / "bouc_wen")) {
+    std::cerr << "sysid_benchmarks: data folder '" << data.string()
+              << "' with emps/ and bouc_wen/ not found (pass --data DIR or set MOTIONGEN_DATA_DIR); skipping\n";
+    return 77;
+  }
+  const long forced = opt.extra["iters"].empty() ? 0L : std::stol(opt.extra["iters"]);
+  auto iters_for = [&](long full) { return forced > 0 ? forced : opt.pick(full, 600L, 200L); };
+  std::vector<Result> results;
+  try {
+    if (wanted("emps")) {
+      std::printf("EMPS (%ld iterations)\n", iters_for(10000));
+      results.push_back(run_emps(data / "emps", opt, iters_for(10000)));
+    }
+    if (wanted("bouc_wen")) {
+      std::printf("Bouc-Wen (%ld iterations)\n", iters_for(5000));
+      results.push_back(run_bouc_wen(data / "bouc_wen", opt, iters_for(5000)));
+    }
+    if (wanted("tanks") && fs::is_directory(data / "cascaded_tanks")) {
+      std::printf("Cascaded tanks (at most %ld iterations)\n", iters_for(2000));
+      results.push_back(run_tanks(data / "cascaded_tanks", opt, iters_for(2000)));
+    }
+  } catch (const Error& e) {
+    std::cerr << "sysid_benchmarks: " << e.what() << "\n";
+    return 1;
+  }
+
+  std::printf("\n| dataset | params | iterations | train time [s] | fit train [%%] (init) | fit test [%%] | RMSE test | published fit | published RMSE |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  nlohmann::json j;
+  j["example"] = "sysid_benchmarks";
+  j["mode"] = examples::to_string(opt.mode);
+  j["seed"] = opt.seed;
+  j["datasets"] = nlohmann::json::array();
+  for (const auto& r : results) {
+    std::printf("| %s | %lld | %ld | %.1f | %.1f (%.1f) | %.1f | %.3g %s | %s | %s |\n", r.name.c_str(),
+                static_cast<long long>(r.params), r.iterations, r.train_seconds, r.fit_train, r.fit_train_initial,
+                r.fit_test, r.rmse_test, r.rmse_unit.c_str(), r.published.c_str(), r.published_rmse.c_str());
+    j["datasets"].push_back({{"name", r.name}, {"params", r.params}, {"iterations", r.iterations},
+                             {"train_seconds", r.train_seconds}, {"fit_train_initial", r.fit_train_initial},
+                             {"fit_train", r.fit_train}, {"fit_test", r.fit_test}, {"rmse_test", r.rmse_test},
+                             {"rmse_unit", r.rmse_unit}, {"published_fit", r.published},
+                             {"published_rmse", r.published_rmse}, {"stable", r.stable},
+                             {"final_loss", r.loss_history.empty() ? 0.0 : r.loss_history.back()}});
+    std::ofstream h(opt.out / (r.name.substr(0, r.name.find(' ')) + "_loss.csv"));
+    h << "iteration,loss\n";
+    for (std::size_t k = 0; k < r.loss_history.size(); ++k) h << k << "," << r.loss_history[k] << "\n";
+  }
+  {
+    std::ofstream f(opt.out / "summary.json");
+    f << j.dump(2) << "\n";
+  }
+  // The smoke run (ctest) asserts a well-formed summary where training ran and improved the fit.
+  std::ifstream back(opt.out / "summary.json");
+  const auto s = nlohmann::json::parse(back, nullptr, false);
+  bool ok = !s.is_discarded() && s.contains("datasets") && !s["datasets"].empty();
+  if (ok)
+    for (const auto& d : s["datasets"]) {
+      const double fi = d.value("fit_train_initial", NAN), ff = d.value("fit_train", NAN);
+      ok = ok && std::isfinite(fi) && std::isfinite(ff) && ff > fi && d.value("iterations", 0L) > 0;
+    }
+  std::printf("\nsummary: %s (%s)\n", (opt.out / "summary.json").string().c_str(), ok ? "ok" : "CHECK FAILED");
+  return ok ? 0 : 1;
+}

@@ -1,0 +1,116 @@
+// The Layer seam of motiongen::nn: what every layer and every composed network provides.
+//
+// DESIGN.md, "Layer / network": a network is one flat parameter vector, one flat gradient vector
+// and a layer description. A layer sees its slice of the flat vector; every intermediate that
+// backward needs lives in a caller-owned Workspace sized once for a batch, so one parameter
+// vector can serve several batches and threads (one workspace each) and nothing allocates in
+// forward or backward. Sequences are features x (T*B) matrices whose column t*B + b holds step t
+// of sequence b (time-major); per-time-step layers treat all T*B columns as one batch.
+//
+// Gradient conventions, the same for every layer (hand-written backward, no autodiff):
+//   * `dparams` is ACCUMULATED (+=), so several backward passes can sum into one gradient; an
+//     empty `dparams` (size 0) means "no parameter gradient wanted" (frozen parts skip the work).
+//   * `dx` is OVERWRITTEN with dL/dx for input rows [dx_row, dx_row + dx.rows()); an empty `dx`
+//     (size 0) means "no input gradient wanted" (dynoNet's needs_input_grad). A row slice is what
+//     SAC's actor update needs: dQ/da from a critic whose input is [s; a].
+//   * `backward` reads the input `x` given to the matching `forward` again (layers keep a view,
+//     not a copy): x must stay alive and unchanged until backward. Composites keep their own
+//     intermediates in their workspace, so only the outermost input is the caller's concern.
+#pragma once
+
+#include <concepts>
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "motiongen/core/error.hpp"
+#include "motiongen/core/rng.hpp"
+#include "motiongen/core/types.hpp"
+
+namespace motiongen::nn {
+
+template <class S> using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+template <class S> using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+/// Read-only matrix argument (binds to matrices, Maps and row/column blocks without a copy).
+template <class S> using ConstMatRef = Eigen::Ref<const Mat<S>, 0, Eigen::OuterStride<>>;
+/// Writable matrix argument (binds to matrices, Maps and blocks; never copies).
+template <class S> using MatRef = Eigen::Ref<Mat<S>, 0, Eigen::OuterStride<>>;
+/// A layer's slice of the flat parameter vector (read-only) and of the gradient (writable).
+template <class S> using ParamsIn = Eigen::Ref<const Vec<S>>;
+template <class S> using ParamsOut = Eigen::Ref<Vec<S>>;
+/// A view of a matrix that backward reads again (layers store this, not a copy).
+template <class S> using ConstMatView = Eigen::Map<const Mat<S>, 0, Eigen::OuterStride<>>;
+
+/// Shape of the batch a workspace is sized for: `steps` time steps of `batch` sequences
+/// (columns = steps * batch). Static data is steps = 1, batch = number of samples.
+struct Shape {
+  Index steps = 1;
+  Index batch = 1;
+  [[nodiscard]] Index cols() const { return steps * batch; }
+  friend bool operator==(const Shape&, const Shape&) = default;
+};
+
+/// "No input gradient wanted" for `dx`, "no parameter gradient wanted" for `dparams`.
+template <class S>
+Eigen::Map<Mat<S>> no_input_grad() {
+  return Eigen::Map<Mat<S>>(nullptr, 0, 0);
+}
+template <class S>
+Eigen::Map<Vec<S>> no_param_grad() {
+  return Eigen::Map<Vec<S>>(nullptr, 0);
+}
+
+/// A layer: sizes, initialization, forward, backward into a workspace, a description for save
+/// files, and which of its parameters an optimizer may change (0 = frozen, 1 = trainable).
+template <class L>
+concept Layer = requires(const L& layer, typename L::Workspace& ws, Shape shape,
+                         ParamsIn<typename L::Scalar> params, ParamsOut<typename L::Scalar> out,
+                         ConstMatRef<typename L::Scalar> x, MatRef<typename L::Scalar> y,
+                         ConstMatRef<typename L::Scalar> dy, MatRef<typename L::Scalar> dx, Index dx_row,
+                         Rng& rng) {
+  typename L::Scalar;
+  typename L::Workspace;
+  { layer.input_size() } -> std::same_as<Index>;
+  { layer.output_size() } -> std::same_as<Index>;
+  { layer.param_size() } -> std::same_as<Index>;  // this layer's slice of the flat vector
+  { layer.make_workspace(shape) } -> std::same_as<typename L::Workspace>;
+  layer.init(out, rng);                           // writes initial parameters into its slice
+  layer.forward(params, x, y, ws);                // y = f(x); keeps what backward needs in ws
+  layer.backward(params, ws, dy, dx, dx_row, out);  // conventions documented above
+  layer.trainable(out);                           // writes 1 (trainable) or 0 (frozen) per parameter
+  { layer.describe() } -> std::convertible_to<std::string>;  // type and shapes, for save files
+};
+
+namespace detail {
+
+/// Checks the common forward arguments of a layer with fixed input/output sizes.
+template <class S>
+void check_forward(const char* who, Index in, Index out, Index params, Index cols,
+                   const ParamsIn<S>& p, const ConstMatRef<S>& x, const MatRef<S>& y) {
+  check(p.size() == params, who, ": parameter slice has size ", p.size(), ", expected ", params);
+  check(x.rows() == in && x.cols() == cols, who, ": input is ", x.rows(), "x", x.cols(), ", expected ", in,
+        "x", cols, " (features x columns of the workspace)");
+  check(y.rows() == out && y.cols() == cols, who, ": output is ", y.rows(), "x", y.cols(), ", expected ", out,
+        "x", cols);
+}
+
+/// Checks the common backward arguments; returns whether dx and dparams are wanted.
+template <class S>
+void check_backward(const char* who, Index in, Index out, Index params, Index cols, const ParamsIn<S>& p,
+                    const ConstMatRef<S>& dy, const MatRef<S>& dx, Index dx_row, const ParamsOut<S>& dp) {
+  check(p.size() == params, who, ": parameter slice has size ", p.size(), ", expected ", params);
+  check(dy.rows() == out && dy.cols() == cols, who, ": dL/dy is ", dy.rows(), "x", dy.cols(), ", expected ", out,
+        "x", cols);
+  if (dx.size() != 0)
+    check(dx.cols() == cols && dx_row >= 0 && dx_row + dx.rows() <= in, who, ": dL/dx rows [", dx_row, ", ",
+          dx_row + dx.rows(), ") x ", dx.cols(), " columns do not fit an input of ", in, "x", cols);
+  check(dp.size() == 0 || dp.size() == params, who, ": gradient slice has size ", dp.size(), ", expected ",
+        params, " (or 0 for none)");
+}
+
+inline std::string shape_string(Index a, Index b) { return motiongen::detail::concat(a, "->", b); }
+
+}  // namespace detail
+
+}  // namespace motiongen::nn

@@ -1,0 +1,119 @@
+// Optimizers on flat parameter vectors: SGD (with momentum), Adam (Kingma & Ba 2015, bias-
+// corrected, optional L2 coupled into the gradient) and AdamW (Loshchilov & Hutter 2019,
+// decoupled weight decay); gradient-norm clipping.
+//
+// Thesis ch. 2.5-2.6 trains with Adam (lr 1e-4 to 2e-4) on MSE + L2. The learning rate is an
+// argument of every step, so schedules (schedule.hpp) are plain functions of a caller's counter.
+// An optional trainable mask (Network::trainable_mask) keeps frozen parameters exactly fixed,
+// also under weight decay. Steps allocate nothing.
+#pragma once
+
+#include <cmath>
+
+#include "motiongen/nn/layer.hpp"
+
+namespace motiongen::nn {
+
+/// Scales `grads` so that its Euclidean norm is at most `max_norm`; returns the norm before.
+template <class S>
+S clip_grad_norm(Vec<S>& grads, S max_norm) {
+  check_positive(max_norm, "clip_grad_norm max_norm");
+  const S norm = grads.norm();
+  check(std::isfinite(static_cast<double>(norm)), "clip_grad_norm: gradient is not finite");
+  if (norm > max_norm) grads *= max_norm / norm;
+  return norm;
+}
+
+namespace detail {
+template <class S>
+void check_step(const Vec<S>& p, const Vec<S>& g, const Vec<S>* mask, Index n, double lr) {
+  check(p.size() == n && g.size() == n, "optimizer: parameters (", p.size(), ") and gradient (", g.size(),
+        ") must have the size the optimizer was made for (", n, ")");
+  check(mask == nullptr || mask->size() == n, "optimizer: trainable mask has size ", mask ? mask->size() : 0,
+        ", expected ", n);
+  check(lr >= 0 && std::isfinite(lr), "optimizer: learning rate must be finite and >= 0, got ", lr);
+}
+}  // namespace detail
+
+template <class S = double>
+class Sgd {
+ public:
+  struct Options {
+    double momentum = 0.0;
+    double weight_decay = 0.0;  // L2 coupled into the gradient
+  };
+  explicit Sgd(Index n, Options opt = {}) : opt_(opt), velocity_(Vec<S>::Zero(n)) {}
+
+  void step(Vec<S>& params, const Vec<S>& grads, double lr, const Vec<S>* mask = nullptr) {
+    detail::check_step(params, grads, mask, velocity_.size(), lr);
+    for (Index k = 0; k < params.size(); ++k) {
+      if (mask != nullptr && (*mask)(k) == S(0)) continue;
+      const S g = grads(k) + S(opt_.weight_decay) * params(k);
+      velocity_(k) = S(opt_.momentum) * velocity_(k) + g;
+      params(k) -= S(lr) * velocity_(k);
+    }
+  }
+  void reset() { velocity_.setZero(); }
+
+ private:
+  Options opt_;
+  Vec<S> velocity_;
+};
+
+template <class S = double>
+class Adam {
+ public:
+  struct Options {
+    double beta1 = 0.9;
+    double beta2 = 0.999;
+    double eps = 1e-8;
+    double weight_decay = 0.0;  // Adam: added to the gradient (L2); AdamW: decoupled
+    bool decoupled = false;     // true = AdamW
+  };
+
+  explicit Adam(Index n, Options opt = {}) : opt_(opt), m_(Vec<S>::Zero(n)), v_(Vec<S>::Zero(n)) {
+    check(opt.beta1 >= 0 && opt.beta1 < 1 && opt.beta2 >= 0 && opt.beta2 < 1, "Adam: betas must lie in [0, 1), got ",
+          opt.beta1, ", ", opt.beta2);
+    check_positive(opt.eps, "Adam eps");
+  }
+
+  /// AdamW with decoupled weight decay `wd` (PyTorch's default 1e-2).
+  static Adam adamw(Index n, double wd = 1e-2) {
+    Options o;
+    o.weight_decay = wd;
+    o.decoupled = true;
+    return Adam(n, o);
+  }
+
+  void step(Vec<S>& params, const Vec<S>& grads, double lr, const Vec<S>* mask = nullptr) {
+    detail::check_step(params, grads, mask, m_.size(), lr);
+    ++t_;
+    const double bc1 = 1.0 - std::pow(opt_.beta1, static_cast<double>(t_));
+    const double bc2 = 1.0 - std::pow(opt_.beta2, static_cast<double>(t_));
+    const S b1 = S(opt_.beta1), b2 = S(opt_.beta2), step = S(lr / bc1), sq = S(1.0 / std::sqrt(bc2));
+    const S wd = S(opt_.weight_decay), eps = S(opt_.eps);
+    for (Index k = 0; k < params.size(); ++k) {
+      if (mask != nullptr && (*mask)(k) == S(0)) continue;
+      S g = grads(k);
+      if (!opt_.decoupled) g += wd * params(k);
+      else params(k) -= S(lr) * wd * params(k);
+      m_(k) = b1 * m_(k) + (S(1) - b1) * g;
+      v_(k) = b2 * v_(k) + (S(1) - b2) * g * g;
+      params(k) -= step * m_(k) / (std::sqrt(v_(k)) * sq + eps);
+    }
+  }
+
+  [[nodiscard]] long steps() const { return t_; }
+  void reset() {
+    m_.setZero();
+    v_.setZero();
+    t_ = 0;
+  }
+
+ private:
+  Options opt_;
+  Vec<S> m_, v_;
+  long t_ = 0;
+};
+
+}  // namespace motiongen::nn

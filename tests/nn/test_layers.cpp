@@ -1,0 +1,255 @@
+// Layers, composition, free vectors, standardization, freezing: finite-difference gradients,
+// input-gradient slices and the no-allocation guarantee.
+#include <gtest/gtest.h>
+
+#include "alloc_counter.hpp"
+#include "motiongen/nn/activation.hpp"
+#include "motiongen/nn/compose.hpp"
+#include "motiongen/nn/free_vector.hpp"
+#include "motiongen/nn/linear.hpp"
+#include "motiongen/nn/network.hpp"
+#include "motiongen/nn/standardize.hpp"
+#include "nn_test_util.hpp"
+
+namespace motiongen::nn {
+namespace {
+
+using test::gradient_errors;
+using test::random_input;
+using test::random_params;
+
+constexpr double kTol = 1e-6;
+
+TEST(Linear, GradientsMatchFiniteDifferences) {
+  for (Init init : {Init::kPyTorch, Init::kXavier, Init::kHe}) {
+    const Linear<double> layer(5, 3, init);
+    const auto p = random_params(layer, 1);
+    const auto e = gradient_errors(layer, Shape{1, 4}, p, random_input(5, 4, 2));
+    EXPECT_LT(e.params, kTol);
+    EXPECT_LT(e.input, kTol);
+  }
+}
+
+TEST(Linear, InitializationBounds) {
+  const Linear<double> layer(100, 50);
+  const auto p = random_params(layer, 3);
+  EXPECT_LE(p.cwiseAbs().maxCoeff(), 0.1 + 1e-12);  // 1/sqrt(100)
+  EXPECT_GT(p.cwiseAbs().maxCoeff(), 0.09);
+  const Linear<double> xavier(100, 50, Init::kXavier);
+  const auto px = random_params(xavier, 3);
+  EXPECT_LE(px.head(5000).cwiseAbs().maxCoeff(), std::sqrt(6.0 / 150.0));
+  EXPECT_EQ(px.tail(50).norm(), 0.0);
+  const Linear<double> he(100, 50, Init::kHe);
+  const auto ph = random_params(he, 3);
+  const double sd = std::sqrt(ph.head(5000).squaredNorm() / 5000.0);
+  EXPECT_NEAR(sd, std::sqrt(0.02), 0.01);
+}
+
+TEST(Linear, ForwardIsAffineMap) {
+  const Linear<double> layer(2, 2);
+  Vec<double> p(6);
+  p << 1, 2, 3, 4, 0.5, -0.5;  // W = [1 3; 2 4] column-major, b = [0.5, -0.5]
+  Mat<double> x(2, 1);
+  x << 1, 1;
+  Mat<double> y(2, 1);
+  auto ws = layer.make_workspace(Shape{1, 1});
+  layer.forward(p, x, y, ws);
+  EXPECT_DOUBLE_EQ(y(0, 0), 4.5);
+  EXPECT_DOUBLE_EQ(y(1, 0), 5.5);
+}
+
+template <class L>
+void expect_activation_gradients(const L& layer, double scale = 1.0) {
+  // Inputs away from 0 keep ReLU/ELU away from their kinks.
+  Mat<double> x = random_input(layer.input_size(), 6, 11, scale);
+  for (Index i = 0; i < x.size(); ++i)
+    if (std::abs(x(i)) < 0.05) x(i) = 0.3;
+  const auto e = gradient_errors(layer, Shape{2, 3}, Vec<double>(), x);
+  EXPECT_LT(e.input, kTol) << layer.describe();
+}
+
+TEST(Activation, GradientsMatchFiniteDifferences) {
+  expect_activation_gradients(Relu<double>(4));
+  expect_activation_gradients(Tanh<double>(4));
+  expect_activation_gradients(Sigmoid<double>(4), 3.0);
+  expect_activation_gradients(Softplus<double>(4), 3.0);
+  expect_activation_gradients(Elu<double>(4, activation::Elu{0.7}));
+  expect_activation_gradients(Affine<double>(4, activation::Affine{2.0, 1.0}));
+}
+
+TEST(Activation, ValuesAndExtremes) {
+  EXPECT_DOUBLE_EQ(activation::Relu{}.value(-2.0), 0.0);
+  EXPECT_DOUBLE_EQ(activation::Softplus{}.value(800.0), 800.0);
+  EXPECT_NEAR(activation::Softplus{}.value(0.0), std::log(2.0), 1e-15);
+  EXPECT_GT(activation::Softplus{}.value(-800.0), -1e-300);
+  EXPECT_DOUBLE_EQ(activation::Sigmoid{}.value(-1000.0), 0.0);
+  EXPECT_DOUBLE_EQ(activation::Sigmoid{}.value(1000.0), 1.0);
+  EXPECT_NEAR(activation::Elu{}.value(-1.0), std::expm1(-1.0), 1e-15);
+  // Constants are structure: they show in the description that save files check.
+  EXPECT_NE(Affine<double>(4, {2.0, 1.0}).describe(), Affine<double>(4, {1.0, 1.0}).describe());
+  EXPECT_NE(Elu<double>(4, {0.5}).describe(), Elu<double>(4).describe());
+  EXPECT_EQ(Relu<double>(4).describe(), "ReLU(4)");
+}
+
+TEST(Compose, SequentialStackGradients) {
+  Sequential net(Linear<double>(3, 8), Tanh<double>(8), Linear<double>(8, 6), Softplus<double>(6),
+                 Linear<double>(6, 4, Init::kXavier), Sigmoid<double>(4), Linear<double>(4, 2), Elu<double>(2));
+  static_assert(Layer<decltype(net)>);
+  const auto p = random_params(net, 5);
+  const auto e = gradient_errors(net, Shape{3, 2}, p, random_input(3, 6, 6));
+  EXPECT_LT(e.params, kTol);
+  EXPECT_LT(e.input, kTol);
+}
+
+TEST(Compose, ConcatSumIdentityGradients) {
+  // y = [x; MLP(x)] -> Sum(Linear, Sequential(Linear, Tanh)) -> Concat(Linear, Identity).
+  Sequential net(Concat(Identity<double>(3), Sequential(Linear<double>(3, 5), Tanh<double>(5), Linear<double>(5, 2))),
+                 Sum(Linear<double>(5, 4), Sequential(Linear<double>(5, 4), Tanh<double>(4))),
+                 Concat(Linear<double>(4, 2), Identity<double>(4)));
+  EXPECT_EQ(net.input_size(), 3);
+  EXPECT_EQ(net.output_size(), 6);
+  EXPECT_EQ(net.param_size(), (3 * 5 + 5) + (5 * 2 + 2) + 2 * (5 * 4 + 4) + (4 * 2 + 2));
+  const auto p = random_params(net, 8);
+  const auto e = gradient_errors(net, Shape{1, 5}, p, random_input(3, 5, 9));
+  EXPECT_LT(e.params, kTol);
+  EXPECT_LT(e.input, kTol);
+}
+
+TEST(Compose, InputGradientSliceMatchesFullGradient) {
+  // A critic Q([s; a]): SAC needs dQ/da only.
+  Sequential q(Linear<double>(7, 16), Relu<double>(16), Linear<double>(16, 1));
+  Concat two(Sequential(Linear<double>(7, 4), Tanh<double>(4)), Linear<double>(7, 3));
+  const auto p = random_params(q, 1);
+  const auto p2 = random_params(two, 2);
+  const Mat<double> x = random_input(7, 10, 3);
+  for (int variant = 0; variant < 2; ++variant) {
+    auto check_slice = [&](const auto& layer, const Vec<double>& params) {
+      auto ws = layer.make_workspace(Shape{1, 10});
+      Mat<double> y(layer.output_size(), 10);
+      layer.forward(params, x, y, ws);
+      const Mat<double> dy = random_input(layer.output_size(), 10, 4);
+      Mat<double> dx_full(7, 10), dx_slice(2, 10);
+      layer.backward(params, ws, dy, dx_full, 0, no_param_grad<double>());
+      layer.backward(params, ws, dy, dx_slice, 5, no_param_grad<double>());
+      EXPECT_LT((dx_full.bottomRows(2) - dx_slice).norm(), 1e-12 * (1 + dx_full.norm()));
+    };
+    if (variant == 0) check_slice(q, p);
+    else check_slice(two, p2);
+  }
+}
+
+TEST(Compose, SizeMismatchIsAnError) {
+  EXPECT_THROW(Sequential(Linear<double>(3, 4), Linear<double>(5, 2)), Error);
+  EXPECT_THROW(Sum(Linear<double>(3, 4), Linear<double>(3, 2)), Error);
+  EXPECT_THROW(Concat(Linear<double>(3, 4), Linear<double>(2, 2)), Error);
+  const Linear<double> l(3, 2);
+  auto ws = l.make_workspace(Shape{1, 4});
+  const Vec<double> p = Vec<double>::Zero(l.param_size());
+  Mat<double> y(2, 4);
+  EXPECT_THROW(l.forward(p, Mat<double>::Zero(4, 4), y, ws), Error);      // wrong rows
+  EXPECT_THROW(l.forward(p, Mat<double>::Zero(3, 5), y, ws), Error);      // wrong columns
+  EXPECT_THROW(l.forward(Vec<double>::Zero(3), Mat<double>::Zero(3, 4), y, ws), Error);
+  try {
+    Sequential(Linear<double>(3, 4), Linear<double>(5, 2));
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("outputs 4 features"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FreeVector, LogStdBesideMeanNetwork) {
+  Concat policy(Sequential(Linear<double>(4, 8), Tanh<double>(8), Linear<double>(8, 2)), FreeVector<double>(4, 2, -0.5));
+  const auto p = random_params(policy, 3);
+  EXPECT_DOUBLE_EQ(p(p.size() - 1), -0.5);
+  const auto e = gradient_errors(policy, Shape{1, 5}, p, random_input(4, 5, 4));
+  EXPECT_LT(e.params, kTol);
+  EXPECT_LT(e.input, kTol);
+}
+
+TEST(Standardize, ForwardInverseAndGradients) {
+  const Standardize<double> st(3);
+  const Standardize<double> inv(3, Standardize<double>::Direction::kInverse);
+  Mat<double> data = random_input(3, 50, 5);
+  data.row(0) = data.row(0) * 10.0 + Eigen::RowVectorXd::Constant(50, 4.0);
+  data.row(2).setConstant(7.0);  // constant feature -> scale 1
+  Vec<double> p(6);
+  Rng rng(1);
+  st.init(p, rng);
+  st.fit(p, data);
+  Mat<double> z(3, 50), back(3, 50);
+  auto ws = st.make_workspace(Shape{1, 50});
+  st.forward(p, data, z, ws);
+  EXPECT_NEAR(z.row(0).mean(), 0.0, 1e-12);
+  EXPECT_NEAR((z.row(0).array() - z.row(0).mean()).square().mean(), 1.0, 1e-12);
+  EXPECT_NEAR(z.row(2).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  inv.forward(p, z, back, ws);
+  EXPECT_LT((back - data).norm(), 1e-10);
+  const auto e = gradient_errors(st, Shape{1, 4}, p, random_input(3, 4, 6));
+  EXPECT_LT(e.input, kTol);
+  EXPECT_EQ(e.params, 1.0);  // frozen: analytic gradient is zero, numeric one is not
+  const auto ei = gradient_errors(inv, Shape{1, 4}, p, random_input(3, 4, 6));
+  EXPECT_LT(ei.input, kTol);
+  Vec<double> m(6);
+  st.trainable(m);
+  EXPECT_EQ(m.sum(), 0.0);
+  Vec<double> bad = Vec<double>::Ones(3);
+  bad(1) = 0.0;
+  EXPECT_THROW(st.set_statistics(p, Vec<double>::Zero(3), bad), Error);
+}
+
+TEST(Frozen, SkipsParameterGradientButPassesInputGradient) {
+  Network net(Sequential(Frozen(Sequential(Linear<double>(3, 4), Relu<double>(4))), Linear<double>(4, 2)));
+  Rng rng(2);
+  net.init(rng);
+  const Vec<double> mask = net.trainable_mask();
+  EXPECT_EQ(mask.head(16).sum(), 0.0);
+  EXPECT_EQ(mask.tail(10).sum(), 10.0);
+  auto ws = net.make_workspace(Shape{1, 3});
+  Mat<double> y(2, 3), dx(3, 3);
+  net.forward(random_input(3, 3, 1), y, ws);
+  net.zero_grad();
+  net.backward(ws, Mat<double>::Ones(2, 3), dx);
+  EXPECT_EQ(net.grads().head(16).norm(), 0.0);
+  EXPECT_GT(net.grads().tail(10).norm(), 0.0);
+  EXPECT_GT(dx.norm(), 0.0);
+  // Unfrozen (FIN_u-DWH): the same stack now trains all parameters.
+  net.layer().layer<0>().set_frozen(false);
+  EXPECT_EQ(net.trainable_mask().sum(), 26.0);
+}
+
+TEST(Network, ForwardBackwardAllocateNothing) {
+  Network net(Sequential(Standardize<double>(6), Linear<double>(6, 64), Relu<double>(64), Linear<double>(64, 32),
+                         Tanh<double>(32), Concat(Linear<double>(32, 14), FreeVector<double>(32, 3)),
+                         Softplus<double>(17)));
+  Rng rng(4);
+  net.init(rng);
+  const Shape shape{90, 32};
+  auto ws = net.make_workspace(shape);
+  const Mat<double> x = random_input(6, shape.cols(), 5);
+  Mat<double> y(17, shape.cols()), dy = Mat<double>::Ones(17, shape.cols()), dx(2, shape.cols());
+  net.forward(x, y, ws);  // warm-up (Eigen's GEMM blocking sizes are computed once)
+  motiongen::test::AllocationCounter guard;
+  for (int rep = 0; rep < 2; ++rep) {
+    net.forward(x, y, ws);
+    net.backward(ws, dy, dx, 4);
+  }
+  EXPECT_EQ(guard.count(), 0u);
+}
+
+TEST(Network, FloatMatchesDouble) {
+  Sequential nd(Linear<double>(4, 16), Tanh<double>(16), Linear<double>(16, 3));
+  Sequential nf(Linear<float>(4, 16), Tanh<float>(16), Linear<float>(16, 3));
+  const auto p = random_params(nd, 9);
+  const Vec<float> pf = p.cast<float>();
+  const Mat<double> x = random_input(4, 8, 1);
+  const Mat<float> xf = x.cast<float>();
+  auto wsd = nd.make_workspace(Shape{1, 8});
+  auto wsf = nf.make_workspace(Shape{1, 8});
+  Mat<double> yd(3, 8);
+  Mat<float> yf(3, 8);
+  nd.forward(p, x, yd, wsd);
+  nf.forward(pf, xf, yf, wsf);
+  EXPECT_LT((yd - yf.cast<double>()).norm() / yd.norm(), 1e-5);
+}
+
+}  // namespace
+}  // namespace motiongen::nn

@@ -1,0 +1,229 @@
+// MIMO LTI layer (dynoNet G-block): forward against an independent direct-form IIR, finite-
+// difference gradients for b, a and u over several (n_b, n_a, n_k) and MIMO sizes, steady-state
+// initial condition, fixed integrator, stability report, no allocation.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "motiongen/nn/lti.hpp"
+#include "nn_test_util.hpp"
+
+namespace motiongen::nn {
+namespace {
+
+using test::gradient_errors;
+using test::random_input;
+
+/// Direct form I for one SISO pair and one sequence, written from the transfer function:
+/// y[t] = sum_k bq[k] u[t-k] - sum_j aq[j] y[t-j], with bq = [0 x n_k, b] and aq = [1, a];
+/// u before t = 0 is `u_past` and y before t = 0 is `y_past` (both 0 at rest).
+std::vector<double> direct_form(const std::vector<double>& b, const std::vector<double>& a, Index n_k,
+                                const std::vector<double>& u, double u_past = 0.0, double y_past = 0.0) {
+  std::vector<double> bq(static_cast<std::size_t>(n_k), 0.0);
+  bq.insert(bq.end(), b.begin(), b.end());
+  std::vector<double> y(u.size());
+  const auto T = static_cast<Index>(u.size());
+  for (Index t = 0; t < T; ++t) {
+    double acc = 0.0;
+    for (Index k = 0; k < static_cast<Index>(bq.size()); ++k)
+      acc += bq[static_cast<std::size_t>(k)] * (t - k >= 0 ? u[static_cast<std::size_t>(t - k)] : u_past);
+    for (Index j = 1; j <= static_cast<Index>(a.size()); ++j)
+      acc -= a[static_cast<std::size_t>(j - 1)] * (t - j >= 0 ? y[static_cast<std::size_t>(t - j)] : y_past);
+    y[static_cast<std::size_t>(t)] = acc;
+  }
+  return y;
+}
+
+/// Reference MIMO response from the SISO direct form, summed over inputs.
+Mat<double> reference_forward(const Lti<double>& l, const Vec<double>& c, const Mat<double>& x, Shape s, bool steady) {
+  Mat<double> y = Mat<double>::Zero(l.output_size(), s.cols());
+  for (Index o = 0; o < l.output_size(); ++o)
+    for (Index i = 0; i < l.input_size(); ++i) {
+      std::vector<double> b, a;
+      for (Index k = 0; k < l.n_b(); ++k) b.push_back(c(l.b_index(o, i, k)));
+      for (Index j = 0; j < l.n_a(); ++j) a.push_back(c(l.a_index(o, i, j)));
+      double sb = 0, sa = 1;
+      for (double v : b) sb += v;
+      for (double v : a) sa += v;
+      for (Index bb = 0; bb < s.batch; ++bb) {
+        std::vector<double> u;
+        for (Index t = 0; t < s.steps; ++t) u.push_back(x(i, t * s.batch + bb));
+        const double u0 = steady ? u[0] : 0.0;
+        const auto yy = direct_form(b, a, l.n_k(), u, u0, steady ? sb / sa * u0 : 0.0);
+        for (Index t = 0; t < s.steps; ++t) y(o, t * s.batch + bb) += yy[static_cast<std::size_t>(t)];
+      }
+    }
+  return y;
+}
+
+/// Random coefficients with poles safely inside the unit circle (the gradient is then well scaled).
+Vec<double> stable_coefficients(const Lti<double>& l, std::uint64_t seed) {
+  Rng rng(seed);
+  Vec<double> c(l.coeff_count());
+  for (Index k = 0; k < c.size(); ++k) c(k) = rng.uniform(-0.5, 0.5);
+  for (Index o = 0; o < l.output_size(); ++o)
+    for (Index i = 0; i < l.input_size(); ++i)
+      for (Index j = 0; j < l.n_a(); ++j) c(l.a_index(o, i, j)) = rng.uniform(-0.6, 0.6) / static_cast<double>(l.n_a());
+  return c;
+}
+
+struct Config {
+  Index in, out, nb, na, nk;
+};
+const Config kConfigs[] = {{1, 1, 1, 0, 0}, {1, 1, 2, 2, 0}, {3, 2, 3, 2, 1}, {2, 4, 4, 3, 2}, {2, 3, 2, 1, 0}, {4, 2, 1, 4, 3}};
+
+TEST(Lti, ForwardMatchesDirectFormIir) {
+  for (const auto& cf : kConfigs)
+    for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState}) {
+      const Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
+      const Shape s{12, 3};
+      const Vec<double> c = stable_coefficients(l, 3);
+      const Mat<double> x = random_input(cf.in, s.cols(), 4);
+      auto ws = l.make_workspace(s);
+      Mat<double> y(cf.out, s.cols());
+      l.forward(c, x, y, ws);
+      const Mat<double> ref = reference_forward(l, c, x, s, ic == InitialState::kSteadyState);
+      EXPECT_LT((y - ref).norm(), 1e-12 * (1 + ref.norm())) << l.describe();
+    }
+}
+
+TEST(Lti, SteadyStateMeansConstantInputGivesConstantOutput) {
+  const Lti<double> l(2, 2, 3, 2, 1, InitialState::kSteadyState);
+  const Vec<double> c = stable_coefficients(l, 5);
+  const Shape s{30, 2};
+  Mat<double> x(2, s.cols());
+  for (Index t = 0; t < s.steps; ++t) {
+    x.col(t * 2) << 0.7, -1.2;
+    x.col(t * 2 + 1) << 2.0, 0.1;
+  }
+  auto ws = l.make_workspace(s);
+  Mat<double> y(2, s.cols());
+  l.forward(c, x, y, ws);
+  for (Index t = 1; t < s.steps; ++t) EXPECT_LT((y.middleCols(t * 2, 2) - y.leftCols(2)).norm(), 1e-12);
+  // ... and equals the response after a long run-in from rest.
+  const Lti<double> rest(2, 2, 3, 2, 1);
+  const Shape long_s{400, 2};
+  Mat<double> xl(2, long_s.cols());
+  for (Index t = 0; t < long_s.steps; ++t) xl.middleCols(t * 2, 2) = x.leftCols(2);
+  auto wsl = rest.make_workspace(long_s);
+  Mat<double> yl(2, long_s.cols());
+  rest.forward(c, xl, yl, wsl);
+  EXPECT_LT((yl.rightCols(2) - y.leftCols(2)).norm(), 1e-9);
+}
+
+TEST(Lti, GradientsMatchFiniteDifferences) {
+  double worst = 0.0;
+  for (const auto& cf : kConfigs)
+    for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState}) {
+      const Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
+      const Shape s{7, 3};
+      const Vec<double> c = stable_coefficients(l, 8);
+      const auto e = gradient_errors(l, s, c, random_input(cf.in, s.cols(), 9));
+      EXPECT_LT(e.params, 1e-6) << l.describe();
+      EXPECT_LT(e.input, 1e-6) << l.describe();
+      worst = std::max({worst, e.params, e.input});
+    }
+  RecordProperty("worst_relative_error", std::to_string(worst));
+  std::printf("[lti] worst gradient relative error %.3g\n", worst);
+}
+
+TEST(Lti, InputGradientSlice) {
+  const Lti<double> l(5, 3, 2, 2, 1, InitialState::kSteadyState);
+  const Vec<double> c = stable_coefficients(l, 2);
+  const Shape s{10, 4};
+  const Mat<double> x = random_input(5, s.cols(), 3);
+  auto ws = l.make_workspace(s);
+  Mat<double> y(3, s.cols());
+  l.forward(c, x, y, ws);
+  const Mat<double> dy = random_input(3, s.cols(), 4);
+  Mat<double> full(5, s.cols()), part(2, s.cols());
+  l.backward(c, ws, dy, full, 0, no_param_grad<double>());
+  l.backward(c, ws, dy, part, 2, no_param_grad<double>());
+  EXPECT_LT((full.middleRows(2, 2) - part).norm(), 1e-13);
+}
+
+TEST(Lti, InitializationIsDynoNets) {
+  const Lti<double> l(56, 14, 2, 2);
+  EXPECT_EQ(l.param_size(), 56 * 14 * 4);
+  Rng rng(1);
+  Vec<double> p(l.param_size());
+  l.init(p, rng);
+  EXPECT_LE(p.cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_GT(p.cwiseAbs().maxCoeff(), 0.0099);
+  EXPECT_TRUE(l.stability(p).stable);
+}
+
+TEST(Lti, FixedIntegratorAndStabilityReport) {
+  const auto integ = Lti<double>::integrator(2, 0.01);
+  EXPECT_EQ(integ.param_size(), 0);
+  const Shape s{50, 1};
+  const Mat<double> x = random_input(2, 50, 1);
+  auto ws = integ.make_workspace(s);
+  Mat<double> y(2, 50);
+  integ.forward(Vec<double>(), x, y, ws);
+  Eigen::VectorXd cum = Eigen::VectorXd::Zero(2);
+  for (Index t = 0; t < 50; ++t) {
+    cum += 0.01 * x.col(t);
+    EXPECT_LT((y.col(t) - cum).norm(), 1e-13);
+  }
+  const auto rep = integ.stability(Vec<double>());
+  EXPECT_TRUE(rep.stable);
+  EXPECT_TRUE(rep.fixed);
+  EXPECT_NEAR(rep.max_pole_radius, 1.0, 1e-12);
+  EXPECT_NE(rep.message.find("as intended"), std::string::npos) << rep.message;
+  EXPECT_NE(integ.describe(), Lti<double>::integrator(2, 0.02).describe());
+  // Gradient through a fixed block still reaches the input.
+  const auto e = gradient_errors(integ, Shape{6, 2}, Vec<double>(), random_input(2, 12, 3));
+  EXPECT_LT(e.input, 1e-6);
+  // An integrator has no steady state.
+  const auto bad = Lti<double>::fixed(1, 1, Vec<double>::Ones(1), -Vec<double>::Ones(1), 1, 1, 0, InitialState::kSteadyState);
+  auto wsb = bad.make_workspace(Shape{3, 1});
+  Mat<double> yb(1, 3);
+  EXPECT_THROW(bad.forward(Vec<double>(), Mat<double>::Ones(1, 3), yb, wsb), Error);
+
+  // A learned denominator with poles 2 and 0.5 (z^2 - 2.5 z + 1) is reported unstable, naming the pair.
+  const Lti<double> l(2, 2, 1, 2);
+  Vec<double> c = Vec<double>::Zero(l.param_size());
+  c(l.a_index(1, 0, 0)) = -2.5;
+  c(l.a_index(1, 0, 1)) = 1.0;
+  const auto r = l.stability(c);
+  EXPECT_FALSE(r.stable);
+  EXPECT_NEAR(r.max_pole_radius, 2.0, 1e-12);
+  EXPECT_EQ(r.worst_out, 1);
+  EXPECT_EQ(r.worst_in, 0);
+  // Third order via Durand-Kerner: (z - 0.9)(z^2 + 0.25) = z^3 - 0.9 z^2 + 0.25 z - 0.225.
+  const double cubic[3] = {-0.9, 0.25, -0.225};
+  EXPECT_NEAR(detail::max_root_radius(cubic, 3), 0.9, 1e-10);
+  const double cubic2[3] = {-0.2, -1.0, 0.2};  // (z - 0.2)(z^2 - 1): radius 1
+  EXPECT_NEAR(detail::max_root_radius(cubic2, 3), 1.0, 1e-10);
+}
+
+TEST(Lti, ForwardBackwardAllocateNothingAndFloatAgrees) {
+  const Lti<double> l(56, 14, 2, 2, 0, InitialState::kSteadyState);
+  const Lti<float> lf(56, 14, 2, 2, 0, InitialState::kSteadyState);
+  const Shape s{90, 32};
+  Rng rng(3);
+  Vec<double> c(l.param_size());
+  l.init(c, rng);
+  const Mat<double> x = random_input(56, s.cols(), 1);
+  auto ws = l.make_workspace(s);
+  Mat<double> y(14, s.cols()), dx(56, s.cols());
+  const Mat<double> dy = random_input(14, s.cols(), 2);
+  Vec<double> g = Vec<double>::Zero(c.size());
+  {
+    motiongen::test::AllocationCounter guard;
+    l.forward(c, x, y, ws);
+    l.backward(c, ws, dy, dx, 0, g);
+    EXPECT_EQ(guard.count(), 0u);
+  }
+  auto wsf = lf.make_workspace(s);
+  Mat<float> yf(14, s.cols());
+  const Vec<float> cf = c.cast<float>();
+  const Mat<float> xf = x.cast<float>();
+  lf.forward(cf, xf, yf, wsf);
+  EXPECT_LT((yf.cast<double>() - y).norm() / y.norm(), 1e-5);
+}
+
+}  // namespace
+}  // namespace motiongen::nn

@@ -1,0 +1,452 @@
+// Losses, L2, optimizers, schedules, clipping, batching, early stopping, save/load, and the
+// learning tests: recover a known second-order system; fit a simulated Wiener-Hammerstein system.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <numeric>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include "motiongen/nn/activation.hpp"
+#include "motiongen/nn/loss.hpp"
+#include "motiongen/nn/lti.hpp"
+#include "motiongen/nn/models.hpp"
+#include "motiongen/nn/network.hpp"
+#include "motiongen/nn/optimizer.hpp"
+#include "motiongen/nn/schedule.hpp"
+#include "motiongen/nn/serialize.hpp"
+#include "motiongen/nn/standardize.hpp"
+#include "motiongen/nn/training.hpp"
+#include "nn_test_util.hpp"
+
+namespace motiongen::nn {
+namespace {
+
+using test::random_input;
+
+TEST(Loss, MseAndMaskedMseGradients) {
+  const Mat<double> y = random_input(3, 8, 1), target = random_input(3, 8, 2);
+  Mat<double> dy(3, 8);
+  const double l = mse_loss<double>(y, target, dy);
+  EXPECT_NEAR(l, (y - target).squaredNorm() / 24.0, 1e-14);
+  const Eigen::VectorXd yf = Eigen::Map<const Eigen::VectorXd>(y.data(), 24);
+  auto f = [&](const Eigen::VectorXd& v) {
+    return mse_loss<double>(Eigen::Map<const Mat<double>>(v.data(), 3, 8), target, no_input_grad<double>());
+  };
+  EXPECT_LT(motiongen::test::relative_error(Eigen::Map<Eigen::VectorXd>(dy.data(), 24),
+                                            motiongen::test::numerical_gradient(f, yf)), 1e-8);
+  // Two sequences of 4 steps, the second only 2 long: its last two columns do not count.
+  const std::vector<Index> len{4, 2};
+  const double lm = masked_mse_loss<double>(y, target, len, dy);
+  double ref = 0;
+  for (Index t = 0; t < 4; ++t) ref += (y.col(t * 2) - target.col(t * 2)).squaredNorm();
+  for (Index t = 0; t < 2; ++t) ref += (y.col(t * 2 + 1) - target.col(t * 2 + 1)).squaredNorm();
+  EXPECT_NEAR(lm, ref / (3 * 6), 1e-14);
+  EXPECT_EQ(dy.col(5).norm() + dy.col(7).norm(), 0.0);
+  auto fm = [&](const Eigen::VectorXd& v) {
+    return masked_mse_loss<double>(Eigen::Map<const Mat<double>>(v.data(), 3, 8), target, len, no_input_grad<double>());
+  };
+  EXPECT_LT(motiongen::test::relative_error(Eigen::Map<Eigen::VectorXd>(dy.data(), 24),
+                                            motiongen::test::numerical_gradient(fm, yf)), 1e-8);
+  EXPECT_THROW(masked_mse_loss<double>(y, target, std::vector<Index>{5, 1}, dy), Error);
+  EXPECT_THROW(mse_loss<double>(y, Mat<double>::Zero(3, 7), dy), Error);
+}
+
+TEST(Loss, L2AndMetrics) {
+  Vec<double> p(3), g = Vec<double>::Zero(3), mask(3);
+  p << 1, -2, 3;
+  mask << 1, 0, 1;
+  EXPECT_DOUBLE_EQ(l2_penalty(p, 0.5, g, &mask), 0.5 * 10.0);
+  EXPECT_DOUBLE_EQ(g(1), 0.0);
+  EXPECT_DOUBLE_EQ(g(2), 3.0);
+  Mat<double> y(1, 4), yh(1, 4);
+  y << 1, 2, 3, 4;
+  yh << 1, 2, 3, 4;
+  EXPECT_DOUBLE_EQ(fit_index<double>(yh, y), 100.0);
+  yh.setConstant(2.5);
+  EXPECT_NEAR(fit_index<double>(yh, y), 0.0, 1e-12);
+  EXPECT_NEAR(rmse<double>(yh, y), std::sqrt(1.25), 1e-14);
+}
+
+TEST(Optimizer, AdamFirstStepsByHand) {
+  Vec<double> p(2), g(2);
+  p << 1.0, -1.0;
+  g << 0.5, -2.0;
+  Adam<double> adam(2);
+  adam.step(p, g, 0.1);
+  // Step 1 of bias-corrected Adam moves every coordinate by lr * sign(g) (up to eps).
+  EXPECT_NEAR(p(0), 0.9, 1e-7);
+  EXPECT_NEAR(p(1), -0.9, 1e-7);
+  // Step 2 with the same gradient: m_hat = g, v_hat = g^2 again.
+  adam.step(p, g, 0.1);
+  EXPECT_NEAR(p(0), 0.8, 1e-7);
+  // AdamW decays decoupled from the gradient; Adam's L2 goes through the moments.
+  Vec<double> pw = Vec<double>::Constant(1, 2.0), zero = Vec<double>::Zero(1);
+  auto adamw = Adam<double>::adamw(1, 0.1);
+  adamw.step(pw, zero, 0.5);
+  EXPECT_NEAR(pw(0), 2.0 - 0.5 * 0.1 * 2.0, 1e-12);
+  // Frozen entries never move, even under weight decay.
+  Vec<double> pm(2), mask(2);
+  pm << 1.0, 1.0;
+  mask << 0.0, 1.0;
+  adamw.reset();
+  auto adamw2 = Adam<double>::adamw(2, 0.1);
+  adamw2.step(pm, Vec<double>::Ones(2), 0.1, &mask);
+  EXPECT_EQ(pm(0), 1.0);
+  EXPECT_LT(pm(1), 1.0);
+  Sgd<double> sgd(1, {0.9, 0.0});
+  Vec<double> ps = Vec<double>::Zero(1);
+  sgd.step(ps, Vec<double>::Ones(1), 0.1);
+  sgd.step(ps, Vec<double>::Ones(1), 0.1);
+  EXPECT_NEAR(ps(0), -0.1 - 0.19, 1e-14);
+  EXPECT_THROW(adam.step(p, Vec<double>::Ones(3), 0.1), Error);
+}
+
+TEST(Optimizer, ClippingAndSchedules) {
+  Vec<double> g(2);
+  g << 3.0, 4.0;
+  EXPECT_DOUBLE_EQ(clip_grad_norm(g, 1.0), 5.0);
+  EXPECT_NEAR(g.norm(), 1.0, 1e-15);
+  EXPECT_DOUBLE_EQ(clip_grad_norm(g, 2.0), 1.0);
+  EXPECT_NEAR(g.norm(), 1.0, 1e-15);
+  EXPECT_DOUBLE_EQ(ConstantSchedule{2e-4}(12345), 2e-4);
+  const TriangularCyclicSchedule tri{1e-4, 4e-4, 50};  // SAC chapter: 100-episode cycles
+  EXPECT_DOUBLE_EQ(tri(0), 1e-4);
+  EXPECT_NEAR(tri(25), 2.5e-4, 1e-18);
+  EXPECT_DOUBLE_EQ(tri(50), 4e-4);
+  EXPECT_NEAR(tri(75), 2.5e-4, 1e-18);
+  EXPECT_DOUBLE_EQ(tri(100), 1e-4);
+  EXPECT_DOUBLE_EQ(tri(150), 4e-4);
+}
+
+TEST(Training, SplitBatchesPackingEarlyStopping) {
+  Rng a(3), b(3);
+  const auto s1 = train_validation_split(100, 0.2, a);
+  const auto s2 = train_validation_split(100, 0.2, b);
+  EXPECT_EQ(s1.validation.size(), 20u);
+  EXPECT_EQ(s1.train.size(), 80u);
+  EXPECT_EQ(s1.train, s2.train);
+  std::vector<int> seen(100, 0);
+  for (auto k : s1.train) ++seen[static_cast<std::size_t>(k)];
+  for (auto k : s1.validation) ++seen[static_cast<std::size_t>(k)];
+  for (int c : seen) EXPECT_EQ(c, 1);
+  MiniBatches mb(s1.train, 32);
+  EXPECT_EQ(mb.batches_per_epoch(), 3);
+  mb.start_epoch(a);
+  Index total = 0, count = 0;
+  for (auto batch = mb.next(); !batch.empty(); batch = mb.next()) {
+    total += static_cast<Index>(batch.size());
+    ++count;
+  }
+  EXPECT_EQ(total, 80);
+  EXPECT_EQ(count, 3);
+  MiniBatches mbd(s1.train, 32, true);
+  EXPECT_EQ(mbd.batches_per_epoch(), 2);
+
+  std::vector<Mat<double>> seqs{random_input(2, 3, 1), random_input(2, 5, 2)};
+  Mat<double> packed(2, 5 * 2);
+  std::vector<Index> lengths(2);
+  const std::vector<Index> idx{0, 1};
+  pack_sequences<double>(seqs, idx, packed, lengths);
+  EXPECT_EQ(lengths[0], 3);
+  EXPECT_EQ(lengths[1], 5);
+  EXPECT_EQ((packed.col(2 * 2) - seqs[0].col(2)).norm(), 0.0);
+  EXPECT_EQ((packed.col(4 * 2 + 1) - seqs[1].col(4)).norm(), 0.0);
+  EXPECT_EQ(packed.col(4 * 2).norm(), 0.0);
+
+  EarlyStopping es(2);
+  EXPECT_TRUE(es.update(1.0));
+  EXPECT_TRUE(es.update(0.5));
+  EXPECT_FALSE(es.update(0.6));
+  EXPECT_FALSE(es.should_stop());
+  EXPECT_FALSE(es.update(0.7));
+  EXPECT_TRUE(es.should_stop());
+  EXPECT_EQ(es.best_epoch(), 2);
+  const auto line = progress_line(3, 10, 1e-3, 2e-3, 1.25);
+  EXPECT_NE(line.find("epoch     3/10"), std::string::npos) << line;
+  EXPECT_NE(line.find("val 2.0000e-03"), std::string::npos) << line;
+}
+
+TEST(Serialize, RoundTripAndClearErrorsLeaveModelUnchanged) {
+  const auto dir = std::filesystem::temp_directory_path() / "motiongen_nn_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "fin_dwh.mgnn").string();
+  Network net(Sequential(Standardize<double>(42), make_fin_dwh<double>()));
+  Rng rng(1);
+  net.init(rng);
+  net.layer().layer<0>().fit(net.params().head(84), random_input(42, 20, 3) * 5.0);
+  save_params(path, net.layer(), net.params());
+  Vec<double> loaded;
+  load_params(path, net.layer(), loaded);
+  EXPECT_EQ((loaded - net.params()).norm(), 0.0);
+  // float model from a double file (values converted).
+  Sequential fnet(Standardize<float>(42), make_fin_dwh<float>());
+  Vec<float> pf;
+  load_params(path, fnet, pf);
+  EXPECT_LT((pf.cast<double>() - net.params()).norm() / net.params().norm(), 1e-7);
+
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto write = [&](const std::vector<char>& b, const std::string& name) {
+    const std::string p = (dir / name).string();
+    std::ofstream o(p, std::ios::binary | std::ios::trunc);
+    o.write(b.data(), static_cast<std::streamsize>(b.size()));
+    return p;
+  };
+  auto expect_error = [&](const std::string& p, const std::string& words) {
+    Vec<double> keep = Vec<double>::Constant(3, 7.0);
+    try {
+      load_params(p, net.layer(), keep);
+      ADD_FAILURE() << "no error for " << p;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(keep.size(), 3);  // unchanged
+    EXPECT_EQ(keep(0), 7.0);
+  };
+  expect_error(write(std::vector<char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2)), "half"),
+               "truncated");
+  expect_error(write(std::vector<char>(bytes.begin(), bytes.end() - 3), "short"), "truncated");
+  expect_error(write(std::vector<char>{'P', 'K', 3, 4, 0, 0, 0, 0, 1, 2}, "zip"), "not a motiongen parameter file");
+  auto corrupt = bytes;
+  corrupt[corrupt.size() / 2] = static_cast<char>(corrupt[corrupt.size() / 2] ^ 0x40);
+  expect_error(write(corrupt, "corrupt"), "checksum");
+  // Same parameter count, different structure.
+  Sequential other(Standardize<double>(42), make_fin_dwh<double>());
+  const std::string other_path = (dir / "mlp.mgnn").string();
+  const auto mlp = make_mlp<double>();
+  Vec<double> pm = Vec<double>::Zero(mlp.param_size());
+  save_params(other_path, mlp, pm);
+  expect_error(other_path, "model mismatch");
+  expect_error((dir / "does_not_exist").string(), "cannot open");
+  std::filesystem::remove_all(dir);
+}
+
+/// Simulates y = G u for a SISO G from rest with the direct form (test-local, independent).
+Mat<double> simulate(const std::vector<double>& b, const std::vector<double>& a, const Mat<double>& u, Shape s) {
+  Mat<double> y = Mat<double>::Zero(1, s.cols());
+  for (Index bb = 0; bb < s.batch; ++bb)
+    for (Index t = 0; t < s.steps; ++t) {
+      double acc = 0;
+      for (std::size_t k = 0; k < b.size(); ++k)
+        if (t - static_cast<Index>(k) >= 0) acc += b[k] * u(0, (t - static_cast<Index>(k)) * s.batch + bb);
+      for (std::size_t j = 0; j < a.size(); ++j)
+        if (t - 1 - static_cast<Index>(j) >= 0) acc -= a[j] * y(0, (t - 1 - static_cast<Index>(j)) * s.batch + bb);
+      y(0, t * s.batch + bb) = acc;
+    }
+  return y;
+}
+
+TEST(Network, ThreadsShareOneParameterVector) {
+  // Parameters are read-only during forward; each thread owns a workspace.
+  Network net(make_fin_dwh<double>());
+  Rng rng(4);
+  net.init(rng);
+  const Shape s{20, 3};
+  const Mat<double> x1 = random_input(42, s.cols(), 1), x2 = random_input(42, s.cols(), 2);
+  Mat<double> y1(14, s.cols()), y2(14, s.cols()), r1(14, s.cols()), r2(14, s.cols());
+  {
+    auto ws = net.make_workspace(s);
+    net.forward(x1, r1, ws);
+    net.forward(x2, r2, ws);
+  }
+  auto run = [&](const Mat<double>& x, Mat<double>& y) {
+    auto ws = net.make_workspace(s);
+    for (int k = 0; k < 20; ++k) net.forward(x, y, ws);
+  };
+  std::thread a(run, std::cref(x1), std::ref(y1)), b(run, std::cref(x2), std::ref(y2));
+  a.join();
+  b.join();
+  EXPECT_EQ((y1 - r1).norm(), 0.0);
+  EXPECT_EQ((y2 - r2).norm(), 0.0);
+}
+
+TEST(Training, MlpWithMiniBatchesValidationAndEarlyStopping) {
+  // y = [sin(2 x0) + 0.5 x1^2; x0 x1] on 600 samples; 20 % validation.
+  const Index n = 600;
+  const Mat<double> x = random_input(2, n, 1);
+  Mat<double> y(2, n);
+  for (Index j = 0; j < n; ++j) {
+    y(0, j) = std::sin(2 * x(0, j)) + 0.5 * x(1, j) * x(1, j);
+    y(1, j) = x(0, j) * x(1, j);
+  }
+  Rng rng(2);
+  const auto split = train_validation_split(n, 0.2, rng);
+  Network net(Sequential(Standardize<double>(2), Linear<double>(2, 32), Tanh<double>(32), Linear<double>(32, 32),
+                         Tanh<double>(32), Linear<double>(32, 2)));
+  net.init(rng);
+  Mat<double> xt(2, static_cast<Index>(split.train.size()));
+  gather_columns<double>(x, split.train, xt);
+  net.layer().layer<0>().fit(net.params().head(4), xt);
+  const Index batch = 32;
+  MiniBatches batches(split.train, batch, /*drop_last=*/true);  // one workspace shape
+  auto ws = net.make_workspace(Shape{1, batch});
+  const auto nv = static_cast<Index>(split.validation.size());
+  auto wsv = net.make_workspace(Shape{1, nv});
+  Mat<double> xb(2, batch), yb(2, batch), yhat(2, batch), dy(2, batch);
+  Mat<double> xv(2, nv), yv(2, nv), yhv(2, nv);
+  gather_columns<double>(x, split.validation, xv);
+  gather_columns<double>(y, split.validation, yv);
+  Adam<double> adam(net.param_size());
+  const Vec<double> mask = net.trainable_mask();
+  EarlyStopping stop(15, 1e-6);
+  Vec<double> best = net.params();
+  Stopwatch sw;
+  double first_val = 0;
+  int epoch = 0;
+  for (epoch = 1; epoch <= 400 && !stop.should_stop(); ++epoch) {
+    batches.start_epoch(rng);
+    double train_loss = 0;
+    Index count = 0;
+    for (auto idx = batches.next(); !idx.empty(); idx = batches.next()) {
+      gather_columns<double>(x, idx, xb);
+      gather_columns<double>(y, idx, yb);
+      net.forward(xb, yhat, ws);
+      train_loss += mse_loss<double>(yhat, yb, dy);
+      ++count;
+      net.zero_grad();
+      net.backward(ws, dy);
+      l2_penalty(net.params(), 1e-6, net.grads(), &mask);
+      adam.step(net.params(), net.grads(), 3e-3, &mask);
+    }
+    net.forward(xv, yhv, wsv);
+    const double val = mse_loss<double>(yhv, yv, no_input_grad<double>());
+    if (epoch == 1) first_val = val;
+    if (stop.update(val)) best = net.params();
+    if (epoch % 50 == 0) std::printf("  %s\n", progress_line(epoch, 400, train_loss / count, val, sw.seconds()).c_str());
+  }
+  net.params() = best;
+  std::printf("[learning] MLP regression: best validation MSE %.2e at epoch %d (first %.2e)\n", stop.best(),
+              stop.best_epoch(), first_val);
+  EXPECT_LT(stop.best(), 0.02 * first_val);
+  EXPECT_LT(stop.best(), 2e-2);
+}
+
+TEST(Training, RaggedSequencesWithMaskedLoss) {
+  // Sequences of 20-30 steps from a Wiener system (LTI -> tanh), learned by a DWH-style branch
+  // on padded time-major batches; padded steps must not matter.
+  Rng rng(5);
+  std::vector<Mat<double>> inputs, targets;
+  for (int k = 0; k < 24; ++k) {
+    const Index len = 20 + static_cast<Index>(rng.uniform_index(11));
+    Mat<double> u(2, len);
+    rng.fill_uniform(u, -1.5, 1.5);
+    const Shape s{len, 1};
+    const Mat<double> v = simulate({0.5, 0.2}, {-0.6}, u.row(0), s) + simulate({0.3}, {-0.3}, u.row(1), s);
+    inputs.push_back(u);
+    targets.push_back(v.array().tanh().matrix());
+  }
+  const Index B = 8, T = 30;
+  Network net(make_dwh_branch<double>(2, 3, 12, 1, 2, 2));
+  net.init(rng);
+  auto ws = net.make_workspace(Shape{T, B});
+  Mat<double> xb(2, T * B), yb(1, T * B), yhat(1, T * B), dy(1, T * B);
+  std::vector<Index> lengths(static_cast<std::size_t>(B)), lengths_y(static_cast<std::size_t>(B));
+  std::vector<Index> all(24);
+  std::iota(all.begin(), all.end(), Index{0});
+  MiniBatches batches(all, B);
+  Adam<double> adam(net.param_size());
+  double first = 0, last = 0;
+  for (int epoch = 0; epoch < 300; ++epoch) {
+    batches.start_epoch(rng);
+    double sum = 0;
+    for (auto idx = batches.next(); !idx.empty(); idx = batches.next()) {
+      pack_sequences<double>(inputs, idx, xb, lengths);
+      pack_sequences<double>(targets, idx, yb, lengths_y);
+      for (Index j = 0; j < xb.cols(); ++j)  // garbage in the padding must not leak into the loss
+        if (j / B >= lengths[static_cast<std::size_t>(j % B)]) xb.col(j).setConstant(50.0);
+      net.forward(xb, yhat, ws);
+      sum += masked_mse_loss<double>(yhat, yb, lengths, dy);
+      net.zero_grad();
+      net.backward(ws, dy);
+      adam.step(net.params(), net.grads(), 1e-2);
+    }
+    if (epoch == 0) first = sum / 3;
+    last = sum / 3;
+  }
+  std::printf("[learning] ragged sequences: masked MSE %.2e -> %.2e\n", first, last);
+  EXPECT_LT(last, 0.05 * first);
+}
+
+// --- learning tests ---------------------------------------------------------------------------
+
+TEST(Learning, RecoversKnownSecondOrderSystem) {
+  // G(q) = (0.2 + 0.1 q^-1) / (1 - 1.5 q^-1 + 0.7 q^-2): poles at radius sqrt(0.7).
+  const std::vector<double> b_true{0.2, 0.1}, a_true{-1.5, 0.7};
+  const Shape s{200, 4};
+  const Mat<double> u = random_input(1, s.cols(), 1);
+  const Mat<double> y = simulate(b_true, a_true, u, s);
+  Network net(Lti<double>(1, 1, 2, 2));
+  Rng rng(2);
+  net.init(rng);
+  auto ws = net.make_workspace(s);
+  Mat<double> yhat(1, s.cols()), dy(1, s.cols());
+  Adam<double> adam(net.param_size());
+  double loss = 0;
+  for (int it = 0; it < 3000; ++it) {
+    net.forward(u, yhat, ws);
+    loss = mse_loss<double>(yhat, y, dy);
+    net.zero_grad();
+    net.backward(ws, dy);
+    adam.step(net.params(), net.grads(), it < 2000 ? 1e-2 : 1e-3);
+  }
+  const Vec<double>& p = net.params();
+  std::printf("[learning] 2nd order: b = %.5f %.5f, a = %.5f %.5f (true 0.2 0.1 -1.5 0.7), mse %.2e\n", p(0), p(1), p(2),
+              p(3), loss);
+  EXPECT_NEAR(p(0), 0.2, 1e-6);
+  EXPECT_NEAR(p(1), 0.1, 1e-6);
+  EXPECT_NEAR(p(2), -1.5, 1e-6);
+  EXPECT_NEAR(p(3), 0.7, 1e-6);
+  EXPECT_TRUE(net.layer().stability(p).stable);
+}
+
+TEST(Learning, FitsSimulatedWienerHammerstein) {
+  // True system: G1 = 0.3 / (1 - 0.7 q^-1), static tanh(2 v), G2 = (0.4 + 0.2 q^-1) / (1 - 0.9 q^-1 + 0.2 q^-2).
+  const Shape s{400, 2};
+  auto make_signal = [&](std::uint64_t seed) {
+    Rng r(seed);
+    Mat<double> u(1, s.cols());
+    // Piecewise-constant random levels: rich in amplitude, like a random-phase multisine is.
+    for (Index bb = 0; bb < s.batch; ++bb) {
+      double level = 0;
+      for (Index t = 0; t < s.steps; ++t) {
+        if (t % 8 == 0) level = r.uniform(-2.0, 2.0);
+        u(0, t * s.batch + bb) = level;
+      }
+    }
+    return u;
+  };
+  auto wh = [&](const Mat<double>& u) {
+    Mat<double> v = simulate({0.3}, {-0.7}, u, s);
+    v = v.array().unaryExpr([](double e) { return std::tanh(2.0 * e); });
+    return simulate({0.4, 0.2}, {-0.9, 0.2}, v, s);
+  };
+  const Mat<double> u = make_signal(1), y = wh(u);
+  const Mat<double> u_test = make_signal(2), y_test = wh(u_test);
+  // dynoNet's WH structure: G(1 -> 4) -> F(4 -> 12 -> 4, tanh) -> G(4 -> 1).
+  Network net(Sequential(Lti<double>(1, 4, 2, 2), Linear<double>(4, 12), Tanh<double>(12), Linear<double>(12, 4),
+                         Lti<double>(4, 1, 3, 2)));
+  Rng rng(3);
+  net.init(rng);
+  auto ws = net.make_workspace(s);
+  Mat<double> yhat(1, s.cols()), dy(1, s.cols());
+  Adam<double> adam(net.param_size());
+  for (int it = 0; it < 2500; ++it) {
+    net.forward(u, yhat, ws);
+    mse_loss<double>(yhat, y, dy);
+    net.zero_grad();
+    net.backward(ws, dy);
+    adam.step(net.params(), net.grads(), it < 2000 ? 1e-2 : 2e-3);
+  }
+  net.forward(u_test, yhat, ws);
+  const double fit = fit_index<double>(yhat, y_test);
+  std::printf("[learning] Wiener-Hammerstein: test fit %.2f %%, test RMSE %.3e (std %.3e)\n", fit,
+              rmse<double>(yhat, y_test), std::sqrt((y_test.array() - y_test.mean()).square().mean()));
+  EXPECT_GT(fit, 98.0);  // stated error: fit index above 98 % on a fresh test signal
+  for (const auto& r : stability_report(net.layer(), net.params())) EXPECT_TRUE(r.stable) << r.message;
+}
+
+}  // namespace
+}  // namespace motiongen::nn
