@@ -50,8 +50,22 @@ if(MOTIONGEN_HAVE_URDF)
 endif()
 
 # ---- Options for project targets only (tests, examples, benchmarks) ---------------------------
+# motiongen_portable_options: warnings and sanitizers; motiongen_project_options adds the native
+# flags. A target that instantiates KDL classes with Eigen members beyond fixed-size alignment
+# (ChainIkSolverPos_LMA embeds Eigen's LDLT and JacobiSVD) must use the portable set: Debian's
+# KDL is built for SSE2, and those classes' layout differs under -march=native (heap corruption
+# seen here).
+add_library(motiongen_portable_options INTERFACE)
+target_compile_options(motiongen_portable_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
+if(MOTIONGEN_SANITIZE)
+  target_compile_options(motiongen_portable_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g1)
+  target_link_options(motiongen_portable_options INTERFACE -fsanitize=address,undefined)
+  # -O1 turns on flow analysis whose false positives GCC 12 reports under ASan.
+  target_compile_options(motiongen_portable_options INTERFACE -Wno-error=maybe-uninitialized)
+endif()
 add_library(motiongen_project_options INTERFACE)
-target_compile_options(motiongen_project_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(motiongen_project_options INTERFACE motiongen_portable_options)
 if(MOTIONGEN_NATIVE)
   # Debian's KDL, FCL and OMPL are built for 16-byte Eigen alignment: every native-built target
   # must agree with them, or objects crossing the library boundary are misaligned (segfault).
@@ -61,13 +75,6 @@ if(MOTIONGEN_NATIVE)
   target_compile_options(motiongen_project_options INTERFACE
     -Wno-error=array-bounds -Wno-error=maybe-uninitialized -Wno-error=uninitialized
     -Wno-error=stringop-overflow)
-endif()
-if(MOTIONGEN_SANITIZE)
-  target_compile_options(motiongen_project_options INTERFACE
-    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g1)
-  target_link_options(motiongen_project_options INTERFACE -fsanitize=address,undefined)
-  # -O1 turns on flow analysis whose false positives GCC 12 reports under ASan.
-  target_compile_options(motiongen_project_options INTERFACE -Wno-error=maybe-uninitialized)
 endif()
 
 if(MOTIONGEN_BUILD_TESTS)

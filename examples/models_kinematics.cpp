@@ -4,6 +4,7 @@
 //
 // Everything runs on the models written in examples/models/ — no robot hardware is involved.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -19,6 +20,7 @@
 #include "motiongen/core/rng.hpp"
 #include "motiongen/kinematics/dynamics.hpp"
 #include "motiongen/kinematics/forward_kinematics.hpp"
+#include "motiongen/kinematics/ik.hpp"
 #include "motiongen/kinematics/jacobian.hpp"
 
 using namespace motiongen;
@@ -108,12 +110,61 @@ void measure_dynamics(const Model<double>& arm_model, Rng& rng, int samples, int
                                             batch, repeats);
 }
 
+struct IkRow {
+  std::string arm;
+  int targets = 0, solved = 0;
+  double mean_ms = 0, median_ms = 0, mean_iterations = 0;
+};
+
 struct RobotResult {
   std::string name;
   int dof = 0, links = 0, frames = 0, spheres = 0;
   double fk_ns = 0;
   std::vector<ArmResult> arms;
+  IkRow ik;  // the first arm, TRAC-IK protocol
 };
+
+// TRAC-IK protocol on one arm: targets = FK of uniform in-limit configurations, seed midway between
+// the limits, 1e-5 per component, a 5 ms budget, SDLS with seeded restarts; success re-checked by
+// FK and the limits.
+IkRow measure_ik(const Model<double>& model, const Chain& chain, const std::string& arm, int n, std::uint64_t seed) {
+  Data<double> data(model), check(model);
+  const Eigen::VectorXd mid = model.neutral_configuration();
+  IkOptions<double> opt;
+  opt.restarts = 1000000;
+  opt.max_iterations = 1000000;
+  opt.time_budget_s = 0.005;
+  opt.seed = seed;
+  IkResult<double> res(model);
+  Rng rng(seed + 1000);
+  std::vector<double> times;
+  IkRow row;
+  row.arm = arm;
+  row.targets = n;
+  double iterations = 0;
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd q = mid;
+    for (int i : chain.q_indices) q(i) = rng.uniform(model.limits(i).lower, model.limits(i).upper);
+    forward_kinematics(model, check, q, chain);
+    const Pose<double> X = check.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
+    const auto t0 = std::chrono::steady_clock::now();
+    sdls_solve(model, data, chain, IkTarget<double>::from_pose(X), mid, opt, res);
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    iterations += res.iterations;
+    forward_kinematics(model, check, res.q, chain);
+    const Pose<double>& Y = check.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
+    bool ok = pose_error(X.p, X.R, Y.p, Y.R).cwiseAbs().maxCoeff() < 1e-5;
+    for (int i : chain.q_indices) ok = ok && res.q(i) >= model.limits(i).lower && res.q(i) <= model.limits(i).upper;
+    row.solved += ok;
+  }
+  double sum = 0;
+  for (double t : times) sum += t;
+  row.mean_ms = sum / n;
+  row.mean_iterations = iterations / n;
+  std::nth_element(times.begin(), times.begin() + n / 2, times.end());
+  row.median_ms = times[static_cast<std::size_t>(n / 2)];
+  return row;
+}
 
 void print_joint_table(const Model<double>& m, std::ostream& csv) {
   std::cout << "| joint | type | lower (rad) | upper (rad) | velocity (rad/s) | effort (N·m) | acceleration (rad/s²) |\n"
@@ -142,6 +193,7 @@ int main(int argc, char** argv) {
     const int n_accuracy = opt.pick(20000, 2000, 200);
     const int timing_repeats = opt.pick(201, 101, 21);
     const int timing_batch = 2000;
+    const int n_ik = opt.pick(10000, 1000, 200);
     std::cout << "# models_kinematics (" << examples::to_string(opt.mode) << ", seed " << opt.seed << ")\n\n"
               << "Robot models written from published facts (examples/models/*/README.md); simulated, no hardware.\n\n";
 
@@ -234,6 +286,7 @@ int main(int argc, char** argv) {
                          timing_repeats, ar);
         gates_ok = gates_ok && ar.aba_rnea_error < 1e-8 && ar.crba_rnea_error < 1e-12;
         rr.arms.push_back(ar);
+        if (rr.arms.size() == 1) rr.ik = measure_ik(model, chain, arm.name, n_ik, opt.seed);
       }
       results.push_back(rr);
     }
@@ -280,6 +333,22 @@ int main(int argc, char** argv) {
         dyn_csv << r.name << "," << a.arm << "," << a.rnea_ns / 1000 << "," << a.aba_ns / 1000 << "," << a.crba_ns / 1000
                 << "," << a.aba_rnea_error << "," << a.crba_rnea_error << "\n";
       }
+    std::cout << "\n## Inverse kinematics, TRAC-IK protocol (" << n_ik
+              << " random reachable poses, 1e-5 per component, 5 ms budget, seed midway between the limits; SDLS with "
+                 "seeded restarts)\n\n| robot | arm | solve rate | mean time (ms) | median time (ms) | mean iterations |\n"
+                 "|---|---|---|---|---|---|\n";
+    std::ofstream ik_csv(opt.out / "ik.csv");
+    ik_csv << "robot,arm,targets,solved,solve_rate,mean_time_ms,median_time_ms,mean_iterations\n";
+    for (const auto& r : results) {
+      const double rate = double(r.ik.solved) / r.ik.targets;
+      std::cout << "| " << r.name << " | " << r.ik.arm << " | " << fmt(100 * rate, 4) << " % | " << fmt(r.ik.mean_ms)
+                << " | " << fmt(r.ik.median_ms) << " | " << fmt(r.ik.mean_iterations) << " |\n";
+      ik_csv << r.name << "," << r.ik.arm << "," << r.ik.targets << "," << r.ik.solved << "," << rate << ","
+             << r.ik.mean_ms << "," << r.ik.median_ms << "," << r.ik.mean_iterations << "\n";
+    }
+    std::cout << "\nPublished on this protocol (TRAC-IK README v1.5.1, other model files): Baxter TRAC-IK 99.83 % in "
+                 "0.37 ms (KDL 61.43 %), UR5 99.17 % in 0.37 ms (KDL 16.52 %). benchmarks/bench_kinematics_ik_protocol "
+                 "runs KDL's solvers on the same targets.\n";
     std::cout << "\nRNEA agreement with KDL's ChainIdSolver_RNE (an independent implementation) is checked in "
                  "tests/kinematics (RneaVsKdl) and reported by benchmarks/bench_kinematics (counter max_abs_diff_Nm); "
                  "examples do not link KDL.\n";
@@ -291,7 +360,12 @@ int main(int argc, char** argv) {
     json summary;
     for (const auto& r : results) {
       json jr{{"dof", r.dof}, {"links", r.links}, {"frames", r.frames}, {"collision_spheres", r.spheres},
-              {"fk_time_us", r.fk_ns / 1000}};
+              {"fk_time_us", r.fk_ns / 1000},
+              {"solve_rate", double(r.ik.solved) / r.ik.targets},
+              {"mean_time_ms", r.ik.mean_ms},
+              {"median_time_ms", r.ik.median_ms},
+              {"ik_targets", r.ik.targets},
+              {"ik_arm", r.ik.arm}};
       for (const auto& a : r.arms) {
         json ja{{"dof", a.dof},
                 {"jacobian_fd_max_error", a.jacobian_error},
@@ -324,10 +398,11 @@ int main(int argc, char** argv) {
     const json parsed = json::parse(back);
     bool well_formed = true;
     for (const auto& r : results) {
-      well_formed = well_formed && parsed.contains(r.name) && parsed[r.name]["fk_time_us"].is_number();
+      well_formed = well_formed && parsed.contains(r.name) && parsed[r.name]["fk_time_us"].is_number() &&
+                    parsed[r.name]["solve_rate"].is_number() && parsed[r.name]["mean_time_ms"].is_number();
       for (const auto& a : r.arms) well_formed = well_formed && parsed[r.name]["arms"][a.arm]["jacobian_fd_max_error"].is_number();
     }
-    std::cout << "\nWrote " << (opt.out / "summary.json").string() << ", accuracy.csv, timing.csv, dynamics.csv, joints_*.csv, "
+    std::cout << "\nWrote " << (opt.out / "summary.json").string() << ", accuracy.csv, timing.csv, dynamics.csv, ik.csv, joints_*.csv, "
               << "workspace_top_view.svg\n";
     if (!well_formed) {
       std::cerr << "models_kinematics: summary.json is not well formed\n";

@@ -64,7 +64,8 @@ struct IkOptions {
   double time_budget_s = 0.0;     // 0: none (tests use iteration budgets only)
   int restarts = 0;               // seeded random restarts after a stalled attempt
   std::uint64_t seed = 0;         // of the restart draws
-  int stall_iterations = 20;      // an attempt stalls without 1 % improvement over this many iterations
+  int stall_iterations = 5;       // an attempt stalls without 1 % improvement over this many iterations
+                                  // (5 measured best of 5/10/20/40 on Baxter: 99.9 % in 2000 iterations)
   S tolerance = S(1e-5);          // per error component (m, rad)
   S gamma_max = S(M_PI / 4);      // SDLS: largest joint step, rad (Buss & Kim)
   S max_position_step = S(0.2);   // target clamping, m
