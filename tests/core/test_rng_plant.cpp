@@ -15,6 +15,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_message.hpp"
+
 #include "motiongen/core/plant.hpp"
 #include "motiongen/core/rng.hpp"
 
@@ -23,15 +25,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <class F>
-std::string error_message(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no motiongen::Error thrown>";
-}
+using test::error_message;
 
 struct Moments {
   double mean, var, se_mean, se_var;

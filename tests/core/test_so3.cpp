@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_message.hpp"
+
 #include "motiongen/core/rng.hpp"
 #include "motiongen/core/so3.hpp"
 
@@ -18,15 +20,7 @@ using Eigen::Vector3d;
 
 constexpr double kPi = EIGEN_PI;
 
-template <class F>
-std::string error_message(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no motiongen::Error thrown>";
-}
+using test::error_message;
 
 Vector3d random_unit(Rng& rng) {
   Vector3d v;

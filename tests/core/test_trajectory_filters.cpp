@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_message.hpp"
+
 #include "alloc_counter.hpp"
 #include "motiongen/core/filters.hpp"
 #include "motiongen/core/rng.hpp"
@@ -21,15 +23,7 @@ using Eigen::VectorXd;
 
 constexpr double kPi = EIGEN_PI;
 
-template <class F>
-std::string error_message(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no motiongen::Error thrown>";
-}
+using test::error_message;
 
 // Strictly increasing, visibly non-uniform times: steps h * (1 +- 0.3).
 VectorXd jittered_times(Rng& rng, Index n, double h) {

@@ -61,6 +61,17 @@ inline void update_link(const KinematicStep<S>& st, int i, Data<S>& data) {
   }
 }
 
+// Pose of frame f from its link's pose.
+template <class S>
+inline void update_frame(const Model<S>& model, int f, Data<S>& data) {
+  const Frame<S>& fr = model.frame(f);
+  const Pose<S>& X_W_l = data.X_W_link[static_cast<std::size_t>(fr.link)];
+  Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(f)];
+  X.R.noalias() = X_W_l.R * fr.placement.R;
+  X.p.noalias() = X_W_l.R * fr.placement.p;
+  X.p += X_W_l.p;
+}
+
 }  // namespace detail
 
 /// Computes the pose of every link and frame at configuration q (size nq). Allocation-free.
@@ -75,14 +86,7 @@ void forward_kinematics(const Model<S>& model, Data<S>& data, const Eigen::Matri
   data.axis_W[0].setZero();
   for (int i = 1; i < n; ++i) detail::update_link(model.steps()[static_cast<std::size_t>(i)], i, data);
   for (int f = 0; f < n; ++f) data.X_W_frame[static_cast<std::size_t>(f)] = data.X_W_link[static_cast<std::size_t>(f)];
-  for (int f = n; f < model.num_frames(); ++f) {
-    const Frame<S>& fr = model.frame(f);
-    const Pose<S>& X_W_l = data.X_W_link[static_cast<std::size_t>(fr.link)];
-    Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(f)];
-    X.R.noalias() = X_W_l.R * fr.placement.R;
-    X.p.noalias() = X_W_l.R * fr.placement.p;
-    X.p += X_W_l.p;
-  }
+  for (int f = n; f < model.num_frames(); ++f) detail::update_frame(model, f, data);
 }
 
 /// FK along one chain only: the links from the root to the chain's tip and the tip frame (other
@@ -98,13 +102,7 @@ void forward_kinematics(const Model<S>& model, Data<S>& data, const Eigen::Matri
   data.axis_W[0].setZero();
   for (std::size_t k = 1; k < chain.path.size(); ++k)
     detail::update_link(model.steps()[static_cast<std::size_t>(chain.path[k])], chain.path[k], data);
-  const int f = chain.tip_frame;
-  const Frame<S>& fr = model.frame(f);
-  const Pose<S>& X_W_l = data.X_W_link[static_cast<std::size_t>(fr.link)];
-  Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(f)];
-  X.R.noalias() = X_W_l.R * fr.placement.R;
-  X.p.noalias() = X_W_l.R * fr.placement.p;
-  X.p += X_W_l.p;
+  detail::update_frame(model, chain.tip_frame, data);
 }
 
 /// Pose of frame f from the last forward_kinematics call.
