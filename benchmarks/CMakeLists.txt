@@ -34,3 +34,7 @@ if(TARGET motiongen_urdf AND orocos_kdl_FOUND)
   target_include_directories(bench_kinematics_ik_protocol PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()
 # ---- end kinematics ----
+
+# ---- collision ----
+motiongen_add_benchmark(bench_collision_sdf SOURCES bench_collision_sdf.cpp)
+# ---- end collision ----
