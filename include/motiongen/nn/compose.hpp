@@ -22,6 +22,21 @@ namespace motiongen::nn {
 
 namespace detail {
 
+// Calls f.template operator()<I>() for I = 0 .. N-1 (or N-1 .. 0): the composites' loop over
+// their children, unrolled at compile time.
+template <std::size_t N, class F>
+void for_each_index(F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) { (f.template operator()<I>(), ...); }(std::make_index_sequence<N>{});
+}
+template <std::size_t N, class F>
+void for_each_index_reverse(F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) { (f.template operator()<N - 1 - I>(), ...); }(std::make_index_sequence<N>{});
+}
+
+}  // namespace detail
+
+namespace detail {
+
 template <class L>
 concept HasVisit = requires(const L& l) { l.visit(Index{0}, [](const auto&, Index) {}); };
 
@@ -174,12 +189,8 @@ class Sequential {
   }
 
  private:
-  template <class F> static void each(F&& f) {
-    [&]<std::size_t... I>(std::index_sequence<I...>) { (f.template operator()<I>(), ...); }(std::make_index_sequence<kN>{});
-  }
-  template <class F> static void each_reverse(F&& f) {
-    [&]<std::size_t... I>(std::index_sequence<I...>) { (f.template operator()<kN - 1 - I>(), ...); }(std::make_index_sequence<kN>{});
-  }
+  template <class F> static void each(F&& f) { detail::for_each_index<kN>(f); }
+  template <class F> static void each_reverse(F&& f) { detail::for_each_index_reverse<kN>(f); }
   template <std::size_t I> auto slice(ParamsOut<S> p) const { return ParamsOut<S>(p.segment(offsets_[I], offsets_[I + 1] - offsets_[I])); }
   template <std::size_t I> auto cslice(const ParamsIn<S>& p) const { return ParamsIn<S>(p.segment(offsets_[I], offsets_[I + 1] - offsets_[I])); }
 
@@ -298,9 +309,7 @@ class Parallel {
   }
 
  private:
-  template <class F> static void each(F&& f) {
-    [&]<std::size_t... I>(std::index_sequence<I...>) { (f.template operator()<I>(), ...); }(std::make_index_sequence<kN>{});
-  }
+  template <class F> static void each(F&& f) { detail::for_each_index<kN>(f); }
 
   std::tuple<Ls...> layers_;
   std::array<Index, kN + 1> offsets_{};
