@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli.hpp"
+#include "common/svg.hpp"
 #include "motiongen/nn/loss.hpp"
 #include "motiongen/nn/models.hpp"
 #include "motiongen/nn/network.hpp"
@@ -140,11 +141,27 @@ bool all_stable(const Net& net) {
   return ok;
 }
 
+// Writes the test record and the model's simulation as CSV, and as an SVG plot beside it
+// (at most ~4000 points per line, evenly subsampled).
 void write_series(const fs::path& p, const Mat<S>& y, const Mat<S>& yhat) {
   std::ofstream f(p);
   f << "k,y,y_hat\n";
   f.precision(10);
   for (Index k = 0; k < y.cols(); ++k) f << k << "," << y(0, k) << "," << yhat(0, k) << "\n";
+  const Index stride = std::max<Index>(1, y.cols() / 4000);
+  std::vector<double> k, a, b;
+  for (Index i = 0; i < y.cols(); i += stride) {
+    k.push_back(static_cast<double>(i));
+    a.push_back(static_cast<double>(y(0, i)));
+    b.push_back(static_cast<double>(yhat(0, i)));
+  }
+  examples::SvgPlot plot(p.stem().string() + ": measured output and simulated model output (test record)", "sample",
+                         "output");
+  plot.line(k, a, "measured", "#333333");
+  plot.line(k, b, "model", "#d9822b");
+  fs::path svg = p;
+  svg.replace_extension(".svg");
+  plot.write(svg);
 }
 
 double g_lti_init = 0.01;  // --lti-init (dynoNet: 0.01)
@@ -333,9 +350,20 @@ int main(int argc, char** argv) {
                              {"rmse_unit", r.rmse_unit}, {"published_fit", r.published},
                              {"published_rmse", r.published_rmse}, {"stable", r.stable},
                              {"final_loss", r.loss_history.empty() ? 0.0 : r.loss_history.back()}});
-    std::ofstream h(opt.out / (r.name.substr(0, r.name.find(' ')) + "_loss.csv"));
+    const std::string stem = r.name.substr(0, r.name.find(' '));
+    std::ofstream h(opt.out / (stem + "_loss.csv"));
     h << "iteration,loss\n";
-    for (std::size_t k = 0; k < r.loss_history.size(); ++k) h << k << "," << r.loss_history[k] << "\n";
+    std::vector<double> it, loss;
+    for (std::size_t k = 0; k < r.loss_history.size(); ++k) {
+      h << k << "," << r.loss_history[k] << "\n";
+      if (r.loss_history[k] > 0) {
+        it.push_back(static_cast<double>(k));
+        loss.push_back(std::log10(r.loss_history[k]));
+      }
+    }
+    examples::SvgPlot plot(r.name + ": training loss", "iteration", "log10(normalized MSE)");
+    plot.line(it, loss, "training loss", "#3b6fb6");
+    plot.write(opt.out / (stem + "_loss.svg"));
   }
   {
     std::ofstream f(opt.out / "summary.json");
