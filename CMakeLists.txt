@@ -17,6 +17,8 @@ option(MOTIONGEN_NATIVE "Add -march=native to project targets (never to the expo
 option(MOTIONGEN_SANITIZE "Build project targets with ASan + UBSan" OFF)
 option(MOTIONGEN_INSTALL "Generate install rules" ${MOTIONGEN_TOP_LEVEL})
 option(MOTIONGEN_WITH_URDF "Fail if urdfdom (component motiongen::urdf) is missing" OFF)
+option(MOTIONGEN_WITH_FCL "Fail if FCL or libccd (component motiongen::fcl) is missing" OFF)
+option(MOTIONGEN_WITH_SCENE "Fail if nlohmann/json (component motiongen::scene) is missing" OFF)
 set(MOTIONGEN_DATA_DIR "$ENV{MOTIONGEN_DATA_DIR}" CACHE PATH
     "Folder with the public system-identification datasets (shared/data); empty skips those tests")
 
@@ -47,6 +49,26 @@ if(MOTIONGEN_HAVE_URDF)
   target_link_libraries(motiongen_urdf INTERFACE motiongen urdfdom::urdfdom_model)
   list(APPEND MOTIONGEN_EXPORTED_TARGETS motiongen_urdf)
   list(APPEND MOTIONGEN_AVAILABLE_COMPONENTS urdf)
+endif()
+
+if(MOTIONGEN_HAVE_FCL)
+  # collision/fcl.hpp: exact checks with FCL 0.7 and libccd 2.1.
+  add_library(motiongen_fcl INTERFACE)
+  add_library(motiongen::fcl ALIAS motiongen_fcl)
+  set_target_properties(motiongen_fcl PROPERTIES EXPORT_NAME fcl)
+  target_link_libraries(motiongen_fcl INTERFACE motiongen fcl ccd)
+  list(APPEND MOTIONGEN_EXPORTED_TARGETS motiongen_fcl)
+  list(APPEND MOTIONGEN_AVAILABLE_COMPONENTS fcl)
+endif()
+
+if(MOTIONGEN_HAVE_SCENE)
+  # collision/scene_file.hpp: JSON scene files.
+  add_library(motiongen_scene INTERFACE)
+  add_library(motiongen::scene ALIAS motiongen_scene)
+  set_target_properties(motiongen_scene PROPERTIES EXPORT_NAME scene)
+  target_link_libraries(motiongen_scene INTERFACE motiongen nlohmann_json::nlohmann_json)
+  list(APPEND MOTIONGEN_EXPORTED_TARGETS motiongen_scene)
+  list(APPEND MOTIONGEN_AVAILABLE_COMPONENTS scene)
 endif()
 
 # ---- Options for project targets only (tests, examples, benchmarks) ---------------------------

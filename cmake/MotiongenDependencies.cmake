@@ -23,3 +23,23 @@ else()
   set(_motiongen_urdf_found OFF)
 endif()
 motiongen_optional_component(URDF _motiongen_urdf_found liburdfdom-dev)
+
+# FCL 0.7 and libccd 2.1 (motiongen::fcl): Debian's targets are plain `fcl` and `ccd`, and libccd's
+# config says version 2.0, so ask for no version of ccd (collision-notes.md sec. 3.1).
+find_package(fcl 0.7 QUIET)
+find_package(ccd QUIET)
+if(fcl_FOUND AND TARGET fcl AND ccd_FOUND AND TARGET ccd)
+  set(_motiongen_fcl_found ON)
+else()
+  set(_motiongen_fcl_found OFF)
+endif()
+motiongen_optional_component(FCL _motiongen_fcl_found "libfcl-dev libccd-dev")
+
+# nlohmann/json (motiongen::scene): scene files are JSON, read by a well-kept parser.
+find_package(nlohmann_json 3 QUIET)
+if(nlohmann_json_FOUND AND TARGET nlohmann_json::nlohmann_json)
+  set(_motiongen_scene_found ON)
+else()
+  set(_motiongen_scene_found OFF)
+endif()
+motiongen_optional_component(SCENE _motiongen_scene_found nlohmann-json3-dev)

@@ -20,7 +20,7 @@ function(motiongen_add_test_module MODULE)
                        DISCOVERY_TIMEOUT 120)
 endfunction()
 
-foreach(_module core kinematics collision nn)
+foreach(_module core kinematics collision scene fcl nn)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_module}/CMakeLists.txt)
     add_subdirectory(${_module})
   endif()

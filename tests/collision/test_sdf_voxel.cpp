@@ -196,9 +196,11 @@ TYPED_TEST(SdfConformance, BatchedQueriesMatchSingleQueriesWithoutAllocating) {
   for (Index i = 0; i < P.cols(); ++i) {
     Vector3d g;
     const double di = this->field_.distance(P.col(i), &g);
-    EXPECT_EQ(d(i), di);
-    EXPECT_EQ(d2(i), di);
-    EXPECT_TRUE(G.col(i) == g);
+    // Not bitwise: with FMA (-march=native) GCC may contract the batched and the single call
+    // differently.
+    EXPECT_NEAR(d(i), di, 1e-14);
+    EXPECT_NEAR(d2(i), di, 1e-14);
+    EXPECT_LT((G.col(i) - g).norm(), 1e-13);
   }
   // Blocks of a bigger matrix bind without a copy.
   Eigen::VectorXd d_block(10);

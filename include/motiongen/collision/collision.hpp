@@ -6,3 +6,7 @@
 #include "motiongen/collision/sdf.hpp"
 #include "motiongen/collision/voxel_grid.hpp"
 #include "motiongen/collision/voxel_sdf.hpp"
+#include "motiongen/collision/sphere_robot.hpp"
+#include "motiongen/collision/self_collision.hpp"
+#include "motiongen/collision/static_body.hpp"
+#include "motiongen/collision/collision_report.hpp"

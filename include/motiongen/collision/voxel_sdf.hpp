@@ -13,18 +13,32 @@
 // queries count such points in SdfQueryStats::outside_count, and validity checks treat them as
 // in collision.
 //
+// Lower bounds: the field also keeps, per block of kBlock^3 voxels, the minimum of the samples
+// that any point in the block interpolates from. A trilinear value is a convex combination of
+// its 8 samples, so lower_bound(p) <= distance(p) exactly, from one load of a table small enough
+// for the cache (6 M voxels at kBlock = 4 give 94 k floats). The collision report uses it to skip
+// the exact query for spheres that cannot be the closest or penetrate.
+//
 // Values are stored as float (4 bytes a voxel; 6 M voxels for a 2 x 2 x 1.5 m scene at 1 cm take
 // 24 MB); float holds them to < 0.2 um over a few metres. Queries compute in S.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "motiongen/collision/edt.hpp"
 #include "motiongen/collision/voxel_grid.hpp"
 
 namespace motiongen::collision {
+
+/// What a field returns outside its region. kCollision: kOutsideDistance, counted in
+/// outside_count (a scene's environment: nothing is known there). kLowerBound: a conservative
+/// distance, dist(p, region) + the smallest sample on the region's border layer, for fields whose
+/// obstacles all lie inside the region (the robot's static body): the segment from p to the
+/// nearest obstacle point crosses the border, so the true distance is at least that. Not counted.
+enum class OutsidePolicy { kCollision, kLowerBound };
 
 template <class S = double>
 class VoxelSdf {
@@ -39,7 +53,70 @@ class VoxelSdf {
     for (auto& v : values_) v *= h;  // voxel units -> metres
     c000_G_ = geometry_.centre_G(0, 0, 0);
     inv_h_ = S(1) / geometry_.resolution();
+    // u = A p_W + b maps a world point to voxel-centre coordinates in one affine step.
+    A_ = geometry_.inverse_pose().R * inv_h_;
+    b_ = (geometry_.inverse_pose().p - c000_G_) * inv_h_;
+    axis_aligned_ = geometry_.pose().R == Matrix3<S>::Identity();
+    for (int a = 0; a < 3; ++a) {
+      hi_(a) = S(geometry_.dims()(a)) - S(0.5);
+      last_(a) = geometry_.dims()(a) - 2;
+    }
+    build_block_minima();
+    border_min_ = compute_border_min();
   }
+
+  [[nodiscard]] OutsidePolicy outside_policy() const { return policy_; }
+  void set_outside_policy(OutsidePolicy policy) { policy_ = policy; }
+
+  /// Side of the lower-bound blocks, in voxels.
+  static constexpr Index kBlock = 4;
+
+  /// A value <= distance(p_W) (exact lower bound of the interpolated field), from the block
+  /// minima; kOutsideDistance outside the region, like distance(). Unchecked point: finite.
+  template <class D>
+  [[nodiscard]] S lower_bound(const Eigen::MatrixBase<D>& p_W) const {
+    const Vector3<S> u = to_grid(p_W);
+    Index b[3];
+    for (int a = 0; a < 3; ++a) {
+      if (!(u(a) >= S(-0.5) && u(a) <= hi_(a)))
+        return policy_ == OutsidePolicy::kLowerBound ? outside_bound(p_W, nullptr) : kOutsideDistance<S>;
+      // u in [-1/2, n - 1/2]: the base sample is floor(u) clamped to [0, n - 2].
+      const Index i0 = std::clamp<Index>(static_cast<Index>(u(a)), 0, last_(a));
+      b[a] = i0 / kBlock;
+    }
+    return S(block_min_[static_cast<std::size_t>(b[0] + block_dims_(0) * (b[1] + block_dims_(1) * b[2]))]);
+  }
+
+  /// A value <= distance(p) for every point p of the ball (c_W, radius): the minimum over the
+  /// coarse blocks (kBlock * kCoarse voxels a side) the ball's box reaches. Outside the region:
+  /// kOutsideDistance (OutsidePolicy::kCollision) or the border bound (kLowerBound).
+  template <class D>
+  [[nodiscard]] S ball_lower_bound(const Eigen::MatrixBase<D>& c_W, S radius) const {
+    const Vector3<S> u = to_grid(c_W);
+    const S r = radius * inv_h_;
+    Index lo[3], hi[3];
+    bool clipped = false;
+    for (int a = 0; a < 3; ++a) {
+      const S u_lo = u(a) - r, u_hi = u(a) + r;
+      if (!(u_lo >= S(-0.5) && u_hi <= hi_(a))) clipped = true;
+      if (!(u_hi >= S(-0.5) && u_lo <= hi_(a))) {  // the whole ball is outside
+        return policy_ == OutsidePolicy::kLowerBound ? border_min_ : kOutsideDistance<S>;
+      }
+      const S cl = std::max(u_lo, S(0)), ch = std::min(u_hi, S(last_(a)));
+      lo[a] = std::min<Index>(static_cast<Index>(cl), last_(a)) / (kBlock * kCoarse);
+      hi[a] = std::min<Index>(static_cast<Index>(std::max(ch, S(0))), last_(a)) / (kBlock * kCoarse);
+    }
+    if (clipped && policy_ == OutsidePolicy::kCollision) return kOutsideDistance<S>;
+    float m = clipped ? static_cast<float>(border_min_) : std::numeric_limits<float>::infinity();
+    for (Index z = lo[2]; z <= hi[2]; ++z)
+      for (Index y = lo[1]; y <= hi[1]; ++y)
+        for (Index x = lo[0]; x <= hi[0]; ++x)
+          m = std::min(m, coarse_min_[static_cast<std::size_t>(x + coarse_dims_(0) * (y + coarse_dims_(1) * z))]);
+    return S(m);
+  }
+
+  /// Coarse blocks are kCoarse lower-bound blocks a side.
+  static constexpr Index kCoarse = 4;
 
   [[nodiscard]] const GridGeometry<S>& geometry() const { return geometry_; }
   [[nodiscard]] S resolution() const { return geometry_.resolution(); }
@@ -55,6 +132,14 @@ class VoxelSdf {
 
   [[nodiscard]] S distance(const Vector3<S>& p_W, Vector3<S>* grad_W = nullptr) const {
     detail::check_query_point(p_W, kName);
+    bool outside = false;
+    return eval(p_W, grad_W, outside);
+  }
+
+  /// distance() without the finiteness check, for callers that validated their points (the
+  /// collision report computes centres from a checked configuration).
+  template <class D>
+  [[nodiscard]] S distance_unchecked(const Eigen::MatrixBase<D>& p_W, Vector3<S>* grad_W = nullptr) const {
     bool outside = false;
     return eval(p_W, grad_W, outside);
   }
@@ -90,7 +175,7 @@ class VoxelSdf {
  private:
   template <class D>
   S eval(const Eigen::MatrixBase<D>& p_W, Vector3<S>* grad_W, bool& outside) const {
-    const Vector3<S> u = (geometry_.inverse_pose() * p_W - c000_G_) * inv_h_;
+    const Vector3<S> u = to_grid(p_W);
     const GridDims& n = geometry_.dims();
     Eigen::Array<Index, 3, 1> i0;
     Vector3<S> f;
@@ -99,6 +184,7 @@ class VoxelSdf {
       const S top = S(n(a) - 1);
       // The region is u in [-1/2, n - 1/2]; the negated test also catches NaN.
       if (!(u(a) >= S(-0.5) && u(a) <= top + S(0.5))) {
+        if (policy_ == OutsidePolicy::kLowerBound) return outside_bound(p_W, grad_W);
         outside = true;
         if (grad_W != nullptr) grad_W->setZero();
         return kOutsideDistance<S>;
@@ -130,10 +216,83 @@ class VoxelSdf {
     return c0 + fz * (c1 - c0);
   }
 
+  // Block (bx, by, bz) covers base samples i0 in [kBlock b, kBlock b + kBlock - 1] per axis;
+  // their stencils read samples up to kBlock b + kBlock, clipped to the grid.
+  void build_block_minima() {
+    const GridDims& n = geometry_.dims();
+    for (int a = 0; a < 3; ++a) block_dims_(a) = (n(a) - 2) / kBlock + 1;  // base samples 0..n-2
+    block_min_.assign(static_cast<std::size_t>(block_dims_.prod()), 0.0f);
+    for (Index bz = 0; bz < block_dims_(2); ++bz)
+      for (Index by = 0; by < block_dims_(1); ++by)
+        for (Index bx = 0; bx < block_dims_(0); ++bx) {
+          float m = std::numeric_limits<float>::infinity();
+          const Index z1 = std::min(n(2) - 1, kBlock * bz + kBlock), y1 = std::min(n(1) - 1, kBlock * by + kBlock);
+          const Index x1 = std::min(n(0) - 1, kBlock * bx + kBlock);
+          for (Index k = kBlock * bz; k <= z1; ++k)
+            for (Index j = kBlock * by; j <= y1; ++j) {
+              const float* row = values_.data() + geometry_.index(0, j, k);
+              for (Index i = kBlock * bx; i <= x1; ++i) m = std::min(m, row[i]);
+            }
+          block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))] = m;
+        }
+    // Coarse level: the minimum of kCoarse^3 blocks.
+    for (int a = 0; a < 3; ++a) coarse_dims_(a) = (block_dims_(a) - 1) / kCoarse + 1;
+    coarse_min_.assign(static_cast<std::size_t>(coarse_dims_.prod()), std::numeric_limits<float>::infinity());
+    for (Index bz = 0; bz < block_dims_(2); ++bz)
+      for (Index by = 0; by < block_dims_(1); ++by)
+        for (Index bx = 0; bx < block_dims_(0); ++bx) {
+          float& c = coarse_min_[static_cast<std::size_t>(bx / kCoarse + coarse_dims_(0) * (by / kCoarse + coarse_dims_(1) * (bz / kCoarse)))];
+          c = std::min(c, block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))]);
+        }
+  }
+
+  template <class D>
+  Vector3<S> to_grid(const Eigen::MatrixBase<D>& p_W) const {
+    if (axis_aligned_) return p_W * inv_h_ + b_;
+    return A_ * p_W + b_;
+  }
+
+  // Smallest sample on the region's outer layer of voxels.
+  S compute_border_min() const {
+    const GridDims& n = geometry_.dims();
+    float m = std::numeric_limits<float>::infinity();
+    for (Index k = 0; k < n(2); ++k)
+      for (Index j = 0; j < n(1); ++j)
+        for (Index i = 0; i < n(0); ++i) {
+          if (!(i == 0 || j == 0 || k == 0 || i == n(0) - 1 || j == n(1) - 1 || k == n(2) - 1)) {
+            i = n(0) - 2;  // jump to the far x face of this row
+            continue;
+          }
+          m = std::min(m, values_[static_cast<std::size_t>(geometry_.index(i, j, k))]);
+        }
+    return S(m);
+  }
+
+  // OutsidePolicy::kLowerBound: distance to the region (in the grid frame) plus the border minimum;
+  // its gradient points away from the region.
+  template <class D>
+  S outside_bound(const Eigen::MatrixBase<D>& p_W, Vector3<S>* grad_W) const {
+    const Vector3<S> p_G = geometry_.inverse_pose() * p_W;
+    const Vector3<S> hi = geometry_.max_G();
+    const Vector3<S> excess = (p_G - p_G.cwiseMax(geometry_.min_G()).cwiseMin(hi));
+    const S d = excess.norm();
+    if (grad_W != nullptr) *grad_W = d > S(0) ? Vector3<S>(geometry_.pose().R * (excess / d)) : Vector3<S>::Zero();
+    return d + border_min_;
+  }
+
   GridGeometry<S> geometry_;
   std::vector<float> values_;
+  OutsidePolicy policy_ = OutsidePolicy::kCollision;
+  S border_min_ = S(0);
+  std::vector<float> block_min_, coarse_min_;
+  GridDims block_dims_ = GridDims::Zero(), coarse_dims_ = GridDims::Zero();
+  Vector3<S> hi_ = Vector3<S>::Zero();           // n - 1/2 per axis: the region's top in u
+  Eigen::Array<Index, 3, 1> last_ = GridDims::Zero();  // n - 2: the last base sample
   Vector3<S> c000_G_;
   S inv_h_ = S(1);
+  Matrix3<S> A_ = Matrix3<S>::Identity();
+  Vector3<S> b_ = Vector3<S>::Zero();
+  bool axis_aligned_ = true;
 };
 
 static_assert(SignedDistanceField<VoxelSdf<double>>);

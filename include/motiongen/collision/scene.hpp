@@ -1,0 +1,82 @@
+// A planning scene as plain data: named obstacles (primitives and triangle meshes) with poses,
+// the workspace region and resolution of the environment field, the robot-sphere padding and the
+// two fields' safety margins (thesis ch. 4.4.1: one SDF for external objects, one for the robot's
+// static body, each with its own margin), plus the planner's reserved sections kept verbatim.
+//
+// Needs Eigen only. Reading a scene from a file is scene_file.hpp (motiongen::scene, JSON);
+// turning it into distance fields is scene_field.hpp; into FCL objects, fcl.hpp (motiongen::fcl).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "motiongen/core/error.hpp"
+#include "motiongen/core/pose.hpp"
+#include "motiongen/core/types.hpp"
+#include "motiongen/kinematics/mesh.hpp"
+
+namespace motiongen::collision {
+
+enum class SceneShape { kBox, kSphere, kCylinder, kCapsule, kMesh };
+
+inline const char* to_string(SceneShape s) {
+  switch (s) {
+    case SceneShape::kBox: return "box";
+    case SceneShape::kSphere: return "sphere";
+    case SceneShape::kCylinder: return "cylinder";
+    case SceneShape::kCapsule: return "capsule";
+    case SceneShape::kMesh: return "mesh";
+  }
+  return "unknown";
+}
+
+/// One obstacle. `size` follows URDF/FCL (primitives.hpp): box (x, y, z) full sides; sphere
+/// (radius, 0, 0); cylinder and capsule (radius, length, 0) along the object's z, `length` the
+/// cylindrical part; mesh: the scale per axis already applied to `mesh.vertices`.
+template <class S = double>
+struct SceneObject {
+  std::string name;
+  SceneShape shape = SceneShape::kBox;
+  Vector3<S> size = Vector3<S>::Zero();
+  Pose<S> X_W_O = Pose<S>::identity();  // pose of the object frame O in the scene (world) frame W
+  // Meshes only: the file as resolved, and the triangles in the object frame (scaled).
+  std::string mesh_file;
+  kinematics::TriangleMesh<S> mesh;
+  // Meshes only: an open triangle set the scene marks as a surface (only the voxels the
+  // triangles touch are occupied). A mesh not so marked must be closed; it is filled as a solid.
+  bool surface = false;
+  // The environment grid's border may cut this object (e.g. a floor or a wall that extends past
+  // the workspace). Without it, a cut is an error when the fields are built.
+  bool border_cut_allowed = false;
+};
+
+/// A scene. Distances in metres; the environment field covers `region` (world frame) at
+/// `resolution`; robot spheres are inflated by `padding`; `environment_margin` and
+/// `static_body_margin` are the two fields' safety margins (added to radius + padding when
+/// penetration is measured, collision_report.hpp).
+template <class S = double>
+struct Scene {
+  static constexpr int kFormatVersion = 1;
+
+  std::string name;
+  std::string source;  // the file it was read from, for messages ("" when built in code)
+  std::vector<SceneObject<S>> objects;
+  Eigen::AlignedBox<S, 3> region{Vector3<S>(-1, -1, -1), Vector3<S>(1, 1, 1)};
+  S resolution = S(0.01);          // thesis: 1 cm voxels
+  S padding = S(0.01);             // thesis: 1 cm padding of the sphere model
+  S environment_margin = S(0.05);  // margin to external objects (larger: their poses are less certain)
+  S static_body_margin = S(0.01);  // margin to the robot's static body (smaller)
+  // Reserved for the planner issue, kept as the file's JSON text ("" when absent).
+  std::string robot_json, start_json, goal_json, planner_json;
+
+  /// Index of the object with this name, or an error naming the scene and the name.
+  [[nodiscard]] int object_index(const std::string& object_name) const {
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      if (objects[i].name == object_name) return static_cast<int>(i);
+    fail("scene '", name, "'", source.empty() ? "" : " (" + source + ")", ": no object named '", object_name, "'");
+  }
+};
+
+}  // namespace motiongen::collision
