@@ -4,7 +4,8 @@
 // static body, each with its own margin), plus the planner's reserved sections kept verbatim.
 //
 // Needs Eigen only. Reading a scene from a file is scene_file.hpp (motiongen::scene, JSON);
-// turning it into distance fields is scene_field.hpp; into FCL objects, fcl.hpp (motiongen::fcl).
+// turning it into distance fields is scene_field.hpp; into FCL objects, fcl.hpp (CMake component
+// motiongen::fcl; its types live in motiongen::collision like the rest).
 #pragma once
 
 #include <string>
