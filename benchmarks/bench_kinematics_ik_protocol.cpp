@@ -1,8 +1,10 @@
 // The TRAC-IK protocol (Beeson & Ames 2015; TRAC-IK README v1.5.1): random reachable poses (FK of
 // configurations drawn uniformly within the limits), 1e-5 on each of x, y, z and the three
 // rotation components, a 5 ms budget, the seed midway between the limits, time averaged over
-// successes and failures. motiongen's SDLS (with restarts), DLS and pseudo-inverse beside KDL's
-// ChainIkSolverPos_NR_JL and ChainIkSolverPos_LMA, on the same targets, same run.
+// successes and failures. motiongen's Levenberg-Marquardt (the default), SDLS, DLS and
+// pseudo-inverse (all with seeded restarts) beside KDL's ChainIkSolverPos_NR_JL and
+// ChainIkSolverPos_LMA, on the same targets, same run. The last column is each row's mean time
+// over KDL NR_JL's on the same arm (timings on a shared machine are noisy; the ratio less so).
 //
 // Success is judged here, not by each solver: FK of the returned configuration (motiongen's FK,
 // cross-checked against KDL's in tests/kinematics) within 1e-5 on every component, and every joint
@@ -44,6 +46,7 @@ struct Row {
   std::string arm, solver;
   int targets = 0, solved = 0;
   double mean_ms = 0, median_ms = 0;
+  double mean_iterations = -1;  // motiongen only
 };
 
 constexpr double kTolerance = 1e-5;
@@ -91,7 +94,8 @@ int main(int argc, char** argv) {
       out = argv[++i];
     } else {
       std::cout << "usage: bench_kinematics_ik_protocol [--targets N] [--seed N] [--out DIR]\n"
-                   "The TRAC-IK protocol (see the file comment) for motiongen's SDLS, DLS, pseudo-inverse and KDL's\n"
+                   "The TRAC-IK protocol (see the file comment) for motiongen's Levenberg-Marquardt, SDLS, DLS,\n"
+                   "pseudo-inverse and KDL's "
                    "NR_JL and LMA on the Baxter, UR5e and Centauro arms (simulated models).\n";
       return a == "--help" ? 0 : 2;
     }
@@ -123,8 +127,8 @@ int main(int argc, char** argv) {
       targets.push_back(check.X_W_frame[static_cast<std::size_t>(chain.tip_frame)]);
     }
 
-    // motiongen: the three methods with the same budget and restart policy.
-    for (IkMethod method : {IkMethod::kSdls, IkMethod::kDls, IkMethod::kPseudoInverse}) {
+    // motiongen: the four methods with the same budget and restart policy.
+    for (IkMethod method : {IkMethod::kLevenbergMarquardt, IkMethod::kSdls, IkMethod::kDls, IkMethod::kPseudoInverse}) {
       IkOptions<double> opt;
       opt.method = method;
       opt.time_budget_s = kBudgetS;
@@ -135,13 +139,16 @@ int main(int argc, char** argv) {
       IkResult<double> res(model);
       std::vector<double> times;
       int solved = 0;
+      double iterations = 0;
       for (const auto& X : targets) {
         const auto t0 = Clock::now();
         sdls_solve(model, data, chain, IkTarget<double>::from_pose(X), mid, opt, res);
         times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         solved += reaches(model, check, chain, X, res.q);
+        iterations += res.iterations;
       }
       rows.push_back(summarize(arm.name, std::string("motiongen ") + to_string(method) + " (restarts)", times, solved));
+      rows.back().mean_iterations = iterations / n_targets;
       std::cerr << arm.name << " " << rows.back().solver << " done\n";
     }
 
@@ -190,15 +197,23 @@ int main(int argc, char** argv) {
   }
 
   std::ofstream csv(out / "ik_protocol.csv");
-  csv << "arm,solver,targets,solved,solve_rate,mean_time_ms,median_time_ms\n";
+  csv << "arm,solver,targets,solved,solve_rate,mean_time_ms,median_time_ms,mean_iterations,mean_over_kdl_nr_jl\n";
   std::cout << "# TRAC-IK protocol: " << n_targets << " random reachable poses per arm, 1e-5 per component, "
             << kBudgetS * 1000 << " ms budget, seed midway between the limits (simulated models)\n\n"
-            << "| arm | solver | solve rate | mean time (ms) | median time (ms) |\n|---|---|---|---|---|\n";
+            << "| arm | solver | solve rate | mean time (ms) | median time (ms) | mean iterations | mean / KDL NR_JL |\n"
+               "|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     const double rate = double(r.solved) / r.targets;
-    std::printf("| %s | %s | %.2f %% | %.4f | %.4f |\n", r.arm.c_str(), r.solver.c_str(), 100 * rate, r.mean_ms, r.median_ms);
+    double kdl_mean = 0;
+    for (const auto& k : rows)
+      if (k.arm == r.arm && k.solver == "KDL ChainIkSolverPos_NR_JL") kdl_mean = k.mean_ms;
+    const double ratio = r.mean_ms / kdl_mean;
+    char its[32] = "-";
+    if (r.mean_iterations >= 0) std::snprintf(its, sizeof its, "%.1f", r.mean_iterations);
+    std::printf("| %s | %s | %.2f %% | %.4f | %.4f | %s | %.3f |\n", r.arm.c_str(), r.solver.c_str(), 100 * rate, r.mean_ms,
+                r.median_ms, its, ratio);
     csv << r.arm << "," << r.solver << "," << r.targets << "," << r.solved << "," << rate << "," << r.mean_ms << ","
-        << r.median_ms << "\n";
+        << r.median_ms << "," << r.mean_iterations << "," << ratio << "\n";
   }
   std::cout << "\nPublished on this protocol (TRAC-IK README v1.5.1, other model files): Baxter TRAC-IK 99.83 % in "
                "0.37 ms, KDL 61.43 % in 2.15 ms; UR5 TRAC-IK 99.17 % in 0.37 ms, KDL 16.52 % in 4.21 ms.\n";

@@ -125,8 +125,9 @@ struct RobotResult {
 };
 
 // TRAC-IK protocol on one arm: targets = FK of uniform in-limit configurations, seed midway between
-// the limits, 1e-5 per component, a 5 ms budget, SDLS with seeded restarts; success re-checked by
-// FK and the limits.
+// the limits, 1e-5 per component, a 5 ms budget, sdls_solve's default method (Levenberg-Marquardt;
+// the paper's SDLS is IkMethod::kSdls, compared in benchmarks/bench_kinematics_ik_protocol) with
+// seeded restarts; success re-checked by FK and the limits.
 IkRow measure_ik(const Model<double>& model, const Chain& chain, const std::string& arm, int n, std::uint64_t seed) {
   Data<double> data(model), check(model);
   const Eigen::VectorXd mid = model.neutral_configuration();
@@ -334,8 +335,9 @@ int main(int argc, char** argv) {
                 << "," << a.aba_rnea_error << "," << a.crba_rnea_error << "\n";
       }
     std::cout << "\n## Inverse kinematics, TRAC-IK protocol (" << n_ik
-              << " random reachable poses, 1e-5 per component, 5 ms budget, seed midway between the limits; SDLS with "
-                 "seeded restarts)\n\n| robot | arm | solve rate | mean time (ms) | median time (ms) | mean iterations |\n"
+              << " random reachable poses, 1e-5 per component, 5 ms budget, seed midway between the limits; "
+              << to_string(IkOptions<double>{}.method)
+              << " (sdls_solve's default) with seeded restarts)\n\n| robot | arm | solve rate | mean time (ms) | median time (ms) | mean iterations |\n"
                  "|---|---|---|---|---|---|\n";
     std::ofstream ik_csv(opt.out / "ik.csv");
     ik_csv << "robot,arm,targets,solved,solve_rate,mean_time_ms,median_time_ms,mean_iterations\n";

@@ -1,35 +1,47 @@
 // Inverse kinematics by selectively damped least squares (Buss & Kim 2005, "Selectively damped
-// least squares for inverse kinematics", J. Graphics Tools 10(3)), with damped least squares and
-// the pseudo-inverse behind the same interface for comparison.
+// least squares for inverse kinematics", J. Graphics Tools 10(3)), by Levenberg-Marquardt with
+// error-dependent damping (Sugihara 2011, "Solvability-unconcerned inverse kinematics by the
+// Levenberg-Marquardt method", IEEE T-RO 27(5)), and by damped least squares and the
+// pseudo-inverse, all behind one interface.
 //
-// One SDLS iteration (the paper's algorithm, not Bullet's rescaled variant):
+// One iteration:
 //   1. e = pose_error(target, FK(q)), weighted per block; each block clamped in norm to
-//      max_position_step / max_rotation_step (the paper's target clamping).
-//   2. J = Σ σ_i u_i v_iᵀ (weighted chain Jacobian). The singular system comes from the 6 x 6
-//      Gram matrix J Jᵀ = U Σ² Uᵀ (fixed size: no allocation), v_i = Jᵀ u_i / σ_i; singular values
-//      below sqrt(ε)·σ_max are treated as zero.
-//   3. For each σ_i: α_i = u_iᵀ e; N_i = Σ_blocks ‖u_i,block‖ (position and orientation are the
-//      paper's "end effectors", two 3-blocks); M_i = σ_i⁻¹ Σ_j |v_ji| ρ_j with
-//      ρ_j = Σ_blocks ‖J_block,j‖; γ_i = min(1, N_i/M_i)·γ_max;
-//      φ_i = ClampMaxAbs(σ_i⁻¹ α_i v_i, γ_i).
-//   4. Δq = ClampMaxAbs(Σ φ_i, γ_max) (ClampMaxAbs scales the whole vector, keeping direction).
-//   5. q ← q + Δq, then projected onto the joint limits (a documented projection, counted in
-//      IkResult::limit_projections).
-// DLS: Δq = Σ σ_i/(σ_i² + λ²) α_i v_i, ClampMaxAbs to max_dls_step; pseudo-inverse: σ_i⁻¹ α_i v_i
-// for σ_i ≥ pinv_threshold·σ_max, ClampMaxAbs to max_pinv_step (Buss's code: λ ad hoc, 45° and 5°).
+//      max_position_step / max_rotation_step (the paper's target clamping) into e_w.
+//   2. J = weighted chain Jacobian, less the columns of the joints that sit on a limit and whose
+//      step (computed once with all columns) points out of it: those joints are held and the step
+//      is recomputed without them (an active set; projecting such a step instead wastes it and
+//      made the attempts on Baxter and Centauro crawl along the limits).
+//   3. The step Δq, by method:
+//      SDLS (the paper's algorithm, not Bullet's rescaled variant): J = Σ σ_i u_i v_iᵀ from the
+//        6 x 6 Gram matrix J Jᵀ = U Σ² Uᵀ (fixed size: no allocation), v_i = Jᵀ u_i / σ_i,
+//        σ_i below sqrt(ε)·σ_max treated as zero; α_i = u_iᵀ e_w; N_i = Σ_blocks ‖u_i,block‖
+//        (position and orientation are the paper's "end effectors", two 3-blocks);
+//        M_i = σ_i⁻¹ Σ_j |v_ji| ρ_j with ρ_j = Σ_blocks ‖J_block,j‖; γ_i = min(1, N_i/M_i)·γ_max;
+//        φ_i = ClampMaxAbs(σ_i⁻¹ α_i v_i, γ_i); Δq = ClampMaxAbs(Σ φ_i, γ_max).
+//      Levenberg-Marquardt: Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e_w with λ = lm_error_damping·½‖e_w‖² +
+//        lm_bias_damping (Sugihara's W_N = E·I + W̄_N): heavily damped far from the target,
+//        Newton's step close to it (quadratic convergence). 6 x 6 Cholesky, no SVD.
+//      DLS: Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e_w with a fixed λ (6 x 6 Cholesky).
+//      Pseudo-inverse: Σ σ_i⁻¹ α_i v_i over σ_i ≥ pinv_threshold·σ_max (SVD as for SDLS).
+//      The DLS-type steps are ClampMaxAbs'd to max_dls_step, the pseudo-inverse's to max_pinv_step
+//      (ClampMaxAbs scales the whole vector, keeping direction; Buss's code: 45° and 5°).
+//   4. q ← q + Δq, then projected onto the joint limits (counted in IkResult::limit_projections).
 //
 // Convergence: every component of the (unweighted) pose error of an active block below
 // `tolerance` (x, y, z in m; the rotation vector's components in rad, the TRAC-IK/KDL criterion),
 // with q within limits. Restarts: an attempt ends when the error has not improved by 1 % over
-// `stall_iterations` iterations; with restarts left, q is redrawn uniformly within the limits from
-// Rng(seed). The result is the best configuration reached over all attempts. With restarts = 0
-// the solve is deterministic in q_seed alone. Neither sdls_solve nor sdls_step allocates: their
-// buffers live in the IkResult's workspace (sized once for the model).
+// `stall_iterations` iterations; with restarts left, q is redrawn uniformly from Rng(seed) within
+// the limits and, for a revolute joint whose range exceeds one turn, within the turn centred on
+// the range (every angle has a representative there, away from the limits). The result is the
+// best configuration reached over all attempts. With restarts = 0 the solve is deterministic in
+// q_seed alone. Neither sdls_solve nor sdls_step allocates: their buffers live in the IkResult's
+// workspace (sized once for the model).
 #pragma once
 
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "motiongen/core/rng.hpp"
@@ -39,10 +51,16 @@
 
 namespace motiongen::kinematics {
 
-enum class IkMethod { kSdls, kDls, kPseudoInverse };
+enum class IkMethod { kSdls, kLevenbergMarquardt, kDls, kPseudoInverse };
 
 inline const char* to_string(IkMethod m) {
-  return m == IkMethod::kSdls ? "SDLS" : m == IkMethod::kDls ? "DLS" : "pseudo-inverse";
+  switch (m) {
+    case IkMethod::kSdls: return "SDLS";
+    case IkMethod::kLevenbergMarquardt: return "Levenberg-Marquardt";
+    case IkMethod::kDls: return "DLS";
+    case IkMethod::kPseudoInverse: return "pseudo-inverse";
+  }
+  return "unknown";
 }
 
 /// A pose target for a chain's tip, in the root frame. A block with weight 0 is inactive
@@ -59,19 +77,24 @@ struct IkTarget {
 
 template <class S = double>
 struct IkOptions {
-  IkMethod method = IkMethod::kSdls;
+  // Levenberg-Marquardt is the default: on the TRAC-IK protocol it needs ~15 iterations of ~0.8 us
+  // per solve where SDLS needs ~70-90 of ~2.5 us (its 6 x 6 eigensolver), at the same or a better
+  // solve rate (README). SDLS stays the paper's algorithm, one option away.
+  IkMethod method = IkMethod::kLevenbergMarquardt;
   int max_iterations = 500;       // over all attempts
   double time_budget_s = 0.0;     // 0: none (tests use iteration budgets only)
   int restarts = 0;               // seeded random restarts after a stalled attempt
   std::uint64_t seed = 0;         // of the restart draws
   int stall_iterations = 5;       // an attempt stalls without 1 % improvement over this many iterations
-                                  // (5 measured best of 5/10/20/40 on Baxter: 99.9 % in 2000 iterations)
+                                  // (protocol, LM: 2/3/5/7 within 10 % of each other; SDLS: 5 beat 10/20/40)
   S tolerance = S(1e-5);          // per error component (m, rad)
   S gamma_max = S(M_PI / 4);      // SDLS: largest joint step, rad (Buss & Kim)
-  S max_position_step = S(0.2);   // target clamping, m
-  S max_rotation_step = S(0.5);   // target clamping, rad
+  S max_position_step = S(0.5);   // target clamping, m
+  S max_rotation_step = S(1.0);   // target clamping, rad
+  S lm_error_damping = S(0.1);    // LM: λ = lm_error_damping·½‖e_w‖² + lm_bias_damping
+  S lm_bias_damping = S(1e-6);    //     (in J Jᵀ's units: m² per rad²)
   S dls_lambda = S(0.05);         // DLS damping (ad hoc, as DLS needs)
-  S max_dls_step = S(M_PI / 4);
+  S max_dls_step = S(M_PI / 4);   // largest joint step of LM and DLS, rad
   S pinv_threshold = S(0.01);     // relative singular value cut-off for the pseudo-inverse
   S max_pinv_step = S(5 * M_PI / 180);
 };
@@ -106,6 +129,7 @@ struct IkWorkspace {
   VectorX<S> dq, phi, rho, q;
   VectorX<S> lower, upper;
   Eigen::SelfAdjointEigenSolver<Matrix6<S>> eig{6};
+  Eigen::LLT<Matrix6<S>> llt{6};
 };
 
 template <class S = double>
@@ -187,61 +211,138 @@ void check_ik_arguments(const Model<S>& model, const Data<S>& data, const Chain&
   check(o.max_iterations >= 1, where, ": max_iterations must be >= 1, got ", o.max_iterations);
   check(o.restarts >= 0, where, ": restarts must be >= 0, got ", o.restarts);
   check(o.tolerance > S(0), where, ": tolerance must be positive, got ", o.tolerance);
-  check(o.gamma_max > S(0) && o.max_position_step > S(0) && o.max_rotation_step > S(0), where,
-        ": gamma_max and the step clamps must be positive");
+  check(o.gamma_max > S(0) && o.max_position_step > S(0) && o.max_rotation_step > S(0) && o.max_dls_step > S(0) &&
+            o.max_pinv_step > S(0),
+        where, ": gamma_max and the step clamps must be positive");
+  check(o.lm_error_damping >= S(0) && o.lm_bias_damping > S(0) && o.dls_lambda > S(0), where,
+        ": lm_error_damping must be >= 0, lm_bias_damping and dls_lambda > 0");
+  check(o.stall_iterations >= 1, where, ": stall_iterations must be >= 1, got ", o.stall_iterations);
   check(o.time_budget_s >= 0.0, where, ": time_budget_s must be >= 0, got ", o.time_budget_s);
 }
 
-}  // namespace detail
-
-/// One iteration at ws.q (all of q): FK along the chain must be current (sdls_step computes it).
-/// Writes the step into ws.dq (chain columns; other joints 0) and returns the unweighted pose error
-/// before the step.
-template <class S>
-Vector6<S> ik_step_direction(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
-                             const IkOptions<S>& o, IkWorkspace<S>& ws) {
-  const int n = chain.size();
-  const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
-  const Vector6<S> e = pose_error(target.p, target.R, X.p, X.R);
-  const Vector6<S> ew = detail::weighted_clamped_error(e, target, o);
-  auto J = ws.J.leftCols(n);
-  chain_jacobian(model, data, chain, J);
-  J.template topRows<3>() *= target.position_weight;
-  J.template bottomRows<3>() *= target.orientation_weight;
-  ws.eig.compute(J * J.transpose());
+// The step of o.method for the weighted error ew and the weighted Jacobian J (6 x n, held joints'
+// columns zeroed) into dq (n).
+template <class S, class DJ, class DQ>
+void method_step(const Vector6<S>& ew, const Eigen::MatrixBase<DJ>& J, const IkOptions<S>& o, IkWorkspace<S>& ws,
+                 Eigen::MatrixBase<DQ>& dq) {
+  const auto n = J.cols();
+  Matrix6<S> G;
+  G.noalias() = J * J.transpose();
+  if (o.method == IkMethod::kLevenbergMarquardt || o.method == IkMethod::kDls) {
+    // Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e_w: the 6 x 6 system is SPD (λ > 0), Cholesky suffices.
+    const S lambda = o.method == IkMethod::kDls ? o.dls_lambda * o.dls_lambda
+                                                : o.lm_error_damping * S(0.5) * ew.squaredNorm() + o.lm_bias_damping;
+    G.diagonal().array() += lambda;
+    ws.llt.compute(G);
+    dq.noalias() = J.transpose() * ws.llt.solve(ew);
+    clamp_max_abs(dq, o.max_dls_step);
+    return;
+  }
+  // SDLS and the pseudo-inverse: the singular system of J from J Jᵀ = U Σ² Uᵀ.
+  ws.eig.compute(G);
   const Vector6<S>& lambda = ws.eig.eigenvalues();
   const S sigma_max = std::sqrt(std::max(lambda(5), S(0)));
   const S cutoff = std::sqrt(std::numeric_limits<S>::epsilon()) * sigma_max;
-  ws.dq.setZero();
-  auto dq = ws.dq.head(n);
-  if (o.method == IkMethod::kSdls)
-    for (int j = 0; j < n; ++j) ws.rho(j) = J.col(j).template head<3>().norm() + J.col(j).template tail<3>().norm();
+  dq.setZero();
+  const bool sdls = o.method == IkMethod::kSdls;
+  if (sdls)
+    for (Eigen::Index j = 0; j < n; ++j) ws.rho(j) = J.col(j).template head<3>().norm() + J.col(j).template tail<3>().norm();
   for (int i = 0; i < 6; ++i) {
     const S sigma = std::sqrt(std::max(lambda(i), S(0)));
     if (!(sigma > cutoff) || sigma == S(0)) continue;
+    if (!sdls && sigma < o.pinv_threshold * sigma_max) continue;
     const auto u = ws.eig.eigenvectors().col(i);
     auto v = ws.V.col(i).head(n);
     v.noalias() = J.transpose() * u / sigma;
     const S alpha = u.dot(ew);
-    switch (o.method) {
-      case IkMethod::kSdls: {
-        const S N = u.template head<3>().norm() + u.template tail<3>().norm();
-        const S M = v.cwiseAbs().dot(ws.rho.head(n)) / sigma;
-        const S gamma = std::min(S(1), N / M) * o.gamma_max;
-        auto phi = ws.phi.head(n);
-        phi = (alpha / sigma) * v;
-        detail::clamp_max_abs(phi, gamma);
-        dq += phi;
-        break;
-      }
-      case IkMethod::kDls: dq += (sigma / (sigma * sigma + o.dls_lambda * o.dls_lambda) * alpha) * v; break;
-      case IkMethod::kPseudoInverse:
-        if (sigma >= o.pinv_threshold * sigma_max) dq += (alpha / sigma) * v;
-        break;
+    if (sdls) {
+      // Buss & Kim: damp each singular direction by how far its joints move the end effectors.
+      const S N = u.template head<3>().norm() + u.template tail<3>().norm();
+      const S M = v.cwiseAbs().dot(ws.rho.head(n)) / sigma;
+      const S gamma = std::min(S(1), N / M) * o.gamma_max;
+      auto phi = ws.phi.head(n);
+      phi = (alpha / sigma) * v;
+      clamp_max_abs(phi, gamma);
+      dq += phi;
+    } else {
+      dq += (alpha / sigma) * v;
     }
   }
-  const S max_step = o.method == IkMethod::kSdls ? o.gamma_max : o.method == IkMethod::kDls ? o.max_dls_step : o.max_pinv_step;
-  detail::clamp_max_abs(dq, max_step);
+  clamp_max_abs(dq, sdls ? o.gamma_max : o.max_pinv_step);
+}
+
+// One step at q (all of q; FK along the chain current, e its unweighted pose error): writes the
+// joint step into ws.dq (chain columns). Joints on a limit whose step points out of it are held
+// and the step recomputed without them (the file comment, step 2).
+template <class S, class DQ>
+void step_direction(const Model<S>& model, const Data<S>& data, const Chain& chain, const IkTarget<S>& target,
+                    const Vector6<S>& e, const Eigen::MatrixBase<DQ>& q, const IkOptions<S>& o, IkWorkspace<S>& ws) {
+  const int n = chain.size();
+  const Vector6<S> ew = weighted_clamped_error(e, target, o);
+  auto J = ws.J.leftCols(n);
+  chain_jacobian(model, data, chain, J);
+  J.template topRows<3>() *= target.position_weight;
+  J.template bottomRows<3>() *= target.orientation_weight;
+  auto dq = ws.dq.head(n);
+  method_step(ew, J, o, ws, dq);
+  bool held = false;
+  for (int k = 0; k < n; ++k) {
+    const int i = chain.q_indices[static_cast<std::size_t>(k)];
+    if ((q(i) <= ws.lower(i) && dq(k) < S(0)) || (q(i) >= ws.upper(i) && dq(k) > S(0))) {
+      J.col(k).setZero();
+      held = true;
+    }
+  }
+  if (held) method_step(ew, J, o, ws, dq);
+}
+
+// q ← q + Δq on the chain's joints, projected onto the limits; returns the number projected.
+template <class S, class DQ>
+int apply_step(const Chain& chain, const IkWorkspace<S>& ws, Eigen::MatrixBase<DQ>& q) {
+  int projected = 0;
+  for (int k = 0; k < chain.size(); ++k) {
+    const int i = chain.q_indices[static_cast<std::size_t>(k)];
+    S v = q(i) + ws.dq(k);
+    if (v < ws.lower(i)) v = ws.lower(i), ++projected;
+    if (v > ws.upper(i)) v = ws.upper(i), ++projected;
+    q(i) = v;
+  }
+  return projected;
+}
+
+// A restart's draw for the chain's joints: uniform within the limits; for a revolute joint whose
+// range exceeds one turn (or is unbounded), within the turn centred on the range (on the UR5e's
+// ±2π joints this cut the protocol's mean iterations from 21 to 15); an unbounded side of a
+// prismatic joint is replaced by ±π.
+template <class S>
+void draw_restart(const Model<S>& model, const Chain& chain, Rng& rng, IkWorkspace<S>& ws) {
+  for (int k = 0; k < chain.size(); ++k) {
+    const int i = chain.q_indices[static_cast<std::size_t>(k)];
+    S lo = ws.lower(i), hi = ws.upper(i);
+    if (model.joint_type(i) != JointType::kPrismatic) {
+      const S c = std::isfinite(lo) && std::isfinite(hi) ? S(0.5) * (lo + hi) : S(0);
+      lo = std::max(lo, c - S(M_PI));
+      hi = std::min(hi, c + S(M_PI));
+    } else {
+      if (!std::isfinite(lo)) lo = S(-M_PI);
+      if (!std::isfinite(hi)) hi = S(M_PI);
+    }
+    ws.q(i) = static_cast<S>(rng.uniform(lo, hi));
+  }
+}
+
+}  // namespace detail
+
+/// One iteration's step at q (all of q): FK along the chain must be current (sdls_step computes
+/// it). Writes the step into ws.dq (chain columns; other joints 0) and returns the unweighted pose
+/// error before the step.
+template <class S, class DQ>
+Vector6<S> ik_step_direction(const Model<S>& model, const Data<S>& data, const Chain& chain, const IkTarget<S>& target,
+                             const Eigen::MatrixBase<DQ>& q, const IkOptions<S>& o, IkWorkspace<S>& ws) {
+  const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
+  const Vector6<S> e = pose_error(target.p, target.R, X.p, X.R);
+  ws.dq.setZero();
+  detail::step_direction(model, data, chain, target, e, q, o, ws);
   return e;
 }
 
@@ -256,20 +357,12 @@ int sdls_step(const Model<S>& model, Data<S>& data, const Chain& chain, const Ik
   detail::check_ik_arguments(model, data, chain, target, options, ws, "sdls_step");
   check_size(q.size(), model.nq(), "sdls_step: q");
   forward_kinematics(model, data, q, chain);
-  ik_step_direction(model, data, chain, target, options, ws);
-  int projected = 0;
-  for (int k = 0; k < chain.size(); ++k) {
-    const int i = chain.q_indices[static_cast<std::size_t>(k)];
-    S v = q(i) + ws.dq(k);
-    if (v < ws.lower(i)) v = ws.lower(i), ++projected;
-    if (v > ws.upper(i)) v = ws.upper(i), ++projected;
-    q(i) = v;
-  }
-  return projected;
+  ik_step_direction(model, data, chain, target, q, options, ws);
+  return detail::apply_step(chain, ws, q);
 }
 
 /// Solves for the chain's tip reaching `target`, starting from q_seed (all of q; joints outside the
-/// chain are kept). See the file comment for the method, convergence, restarts and budgets.
+/// chain are kept). See the file comment for the methods, convergence, restarts and budgets.
 template <class S, class DQ>
 void sdls_solve(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
                 const Eigen::MatrixBase<DQ>& q_seed, const IkOptions<S>& options, IkResult<S>& result) {
@@ -291,11 +384,13 @@ void sdls_solve(const Model<S>& model, Data<S>& data, const Chain& chain, const 
   S best = std::numeric_limits<S>::infinity();
   S attempt_best = best;
   int attempt_best_iter = 0, attempt_iter = 0;
+  ws.dq.setZero();
   for (int it = 0;; ++it) {
     forward_kinematics(model, data, ws.q, chain);
     const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
     const Vector6<S> e = pose_error(target.p, target.R, X.p, X.R);
     const S norm = detail::weighted_error_norm(e, target);
+    // The best configuration over all attempts is the answer.
     if (norm < best) {
       best = norm;
       result.q = ws.q;
@@ -317,6 +412,7 @@ void sdls_solve(const Model<S>& model, Data<S>& data, const Chain& chain, const 
       result.status = IkStatus::kTimeBudget;
       break;
     }
+    // Stall: no 1 % improvement over stall_iterations; restart from a seeded random draw.
     if (norm < S(0.99) * attempt_best) {
       attempt_best = norm;
       attempt_best_iter = attempt_iter;
@@ -327,24 +423,14 @@ void sdls_solve(const Model<S>& model, Data<S>& data, const Chain& chain, const 
         break;
       }
       ++result.restarts_used;
-      for (int k = 0; k < chain.size(); ++k) {
-        const int i = chain.q_indices[static_cast<std::size_t>(k)];
-        const S lo = std::isfinite(ws.lower(i)) ? ws.lower(i) : S(-M_PI), hi = std::isfinite(ws.upper(i)) ? ws.upper(i) : S(M_PI);
-        ws.q(i) = static_cast<S>(rng.uniform(lo, hi));
-      }
+      detail::draw_restart(model, chain, rng, ws);
       attempt_best = std::numeric_limits<S>::infinity();
       attempt_iter = attempt_best_iter = 0;
       ++result.iterations;
       continue;
     }
-    ik_step_direction(model, data, chain, target, options, ws);
-    for (int k = 0; k < chain.size(); ++k) {
-      const int i = chain.q_indices[static_cast<std::size_t>(k)];
-      S v = ws.q(i) + ws.dq(k);
-      if (v < ws.lower(i)) v = ws.lower(i), ++result.limit_projections;
-      if (v > ws.upper(i)) v = ws.upper(i), ++result.limit_projections;
-      ws.q(i) = v;
-    }
+    detail::step_direction(model, data, chain, target, e, ws.q, options, ws);
+    result.limit_projections += detail::apply_step(chain, ws, ws.q);
     ++result.iterations;
     ++attempt_iter;
   }
