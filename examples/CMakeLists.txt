@@ -36,3 +36,10 @@ endif()
 motiongen_add_example(sysid_benchmarks SOURCES sysid_benchmarks.cpp LIBS nlohmann_json::nlohmann_json
                       SMOKE_ARGS --data ${_nn_sysid_data})
 # ---- end nn ----
+
+# ---- collision ----
+if(TARGET motiongen_urdf AND TARGET motiongen_scene AND TARGET motiongen_fcl)
+  motiongen_add_example(scene_sdf SOURCES scene_sdf.cpp
+                        LIBS motiongen_urdf motiongen_scene motiongen_fcl nlohmann_json::nlohmann_json)
+endif()
+# ---- end collision ----

@@ -374,9 +374,15 @@ TEST(CollisionReport, LowerBoundPathEqualsEvaluatingEverySphere) {
     const VectorXd q = random_q(w.robot, rng);
     collision_report(w.robot, fields, self, q, fast);
     collision_report(w.robot, fields, self, q, full);
+    const VoxelSdf<double>* field_of[2] = {&w.env, &w.body.field()};
+    int part = 0;
     for (auto [a, b] : {std::pair{&fast.environment, &full.environment}, std::pair{&fast.static_body, &full.static_body}}) {
       ASSERT_EQ(a->min_clearance, b->min_clearance);
-      ASSERT_EQ(a->closest_sphere, b->closest_sphere);
+      ASSERT_TRUE(a->min_clearance_exact);
+      // The closest sphere may differ on ties (two spheres outside the region); its clearance may not.
+      const Index c = a->closest_sphere;
+      ASSERT_GE(c, 0);
+      ASSERT_EQ(field_of[part++]->distance(fast.centers.col(c)) - w.robot.radii()(c) - 0.01, a->min_clearance);
       ASSERT_EQ((a->penetration - b->penetration).cwiseAbs().maxCoeff(), 0.0);
       ASSERT_NEAR(a->overlap_volume, b->overlap_volume, 1e-12 * (1 + b->overlap_volume));
       ASSERT_EQ(a->colliding, b->colliding);

@@ -1,5 +1,5 @@
 # A downstream project, built by .ci/run in two ways:
-#   MOTIONGEN_CONSUMER_MODE=installed     find_package(motiongen CONFIG REQUIRED COMPONENTS urdf)
+#   MOTIONGEN_CONSUMER_MODE=installed     find_package(motiongen CONFIG REQUIRED COMPONENTS urdf scene fcl)
 #   MOTIONGEN_CONSUMER_MODE=subdirectory  add_subdirectory(<motiongen source>)
 cmake_minimum_required(VERSION 3.22)
 project(motiongen_consumer LANGUAGES CXX)
@@ -12,7 +12,7 @@ if(MOTIONGEN_CONSUMER_MODE STREQUAL "installed")
   if(motiongen_FOUND)
     message(FATAL_ERROR "find_package(motiongen COMPONENTS no_such_component) should fail")
   endif()
-  find_package(motiongen 0.1 CONFIG REQUIRED COMPONENTS urdf)
+  find_package(motiongen 0.1 CONFIG REQUIRED COMPONENTS urdf scene fcl)
 elseif(MOTIONGEN_CONSUMER_MODE STREQUAL "subdirectory")
   set(MOTIONGEN_SOURCE_DIR "" CACHE PATH "motiongen source tree")
   add_subdirectory(${MOTIONGEN_SOURCE_DIR} motiongen)
@@ -22,3 +22,7 @@ endif()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE motiongen::urdf)
+
+# Scene files (nlohmann/json) and exact checks (FCL, libccd) through their components.
+add_executable(consumer_collision collision_main.cpp)
+target_link_libraries(consumer_collision PRIVATE motiongen::scene motiongen::fcl)

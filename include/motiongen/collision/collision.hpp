@@ -1,4 +1,5 @@
-// Umbrella header of motiongen::collision (distance fields).
+// Umbrella header of motiongen::collision (Eigen only; scene_file.hpp needs nlohmann/json and
+// fcl.hpp needs FCL, so they are included on their own).
 #pragma once
 
 #include "motiongen/collision/edt.hpp"
@@ -10,3 +11,6 @@
 #include "motiongen/collision/self_collision.hpp"
 #include "motiongen/collision/static_body.hpp"
 #include "motiongen/collision/collision_report.hpp"
+#include "motiongen/collision/mesh_fill.hpp"
+#include "motiongen/collision/scene.hpp"
+#include "motiongen/collision/scene_field.hpp"

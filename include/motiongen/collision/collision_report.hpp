@@ -154,7 +154,6 @@ concept HasLowerBounds = requires(const F& f, const P& p, typename F::Scalar r) 
 template <class S>
 struct BoundScratch {
   VectorX<S> group_bound;
-  std::vector<int> order;
 };
 
 // One field's part. `mask` empty = every sphere. With `groups` (and a field that has lower
@@ -199,24 +198,28 @@ void field_part(const F& field, const Matrix3X<S>& C, const VectorX<S>& radii, S
       // and the best exact clearance, so it is exact below `activation` and a bound above.
       S skipped = std::numeric_limits<S>::infinity();
       const auto threshold = [&] { return std::max(std::min(part.min_clearance, activation), margin); };
+      // Group balls first; the group with the smallest bound goes first so that the best exact
+      // clearance, and with it the threshold, drops early; the others follow in order.
       const std::size_t ng = groups->size();
+      std::size_t first = 0;
       for (std::size_t g = 0; g < ng; ++g) {
         const auto& grp = (*groups)[g];
+        // A ball test costs about one sphere's block bound: not worth it for one or two spheres.
         scratch.group_bound(static_cast<Index>(g)) =
-            field.ball_lower_bound(group_mean->col(static_cast<Index>(g)), grp.bound) - grp.max_radius;
-        scratch.order[g] = static_cast<int>(g);
+            grp.spheres.size() <= 2
+                ? -std::numeric_limits<S>::infinity()
+                : field.ball_lower_bound(group_mean->col(static_cast<Index>(g)), grp.bound) - grp.max_radius;
+        if (scratch.group_bound(static_cast<Index>(g)) < scratch.group_bound(static_cast<Index>(first))) first = g;
       }
-      std::sort(scratch.order.begin(), scratch.order.begin() + static_cast<std::ptrdiff_t>(ng),
-                [&](int x, int y) { return scratch.group_bound(x) < scratch.group_bound(y); });
       dist.setConstant(std::numeric_limits<S>::quiet_NaN());  // not evaluated
       for (std::size_t k = 0; k < ng; ++k) {
-        const int g = scratch.order[k];
-        const S gb = scratch.group_bound(g);
-        if (!(gb < threshold())) {  // sorted: every later group is skipped too
+        const std::size_t g = k == 0 ? first : (k <= first ? k - 1 : k);
+        const S gb = scratch.group_bound(static_cast<Index>(g));
+        if (!(gb < threshold())) {
           skipped = std::min(skipped, gb);
-          break;
+          continue;
         }
-        for (Index i : (*groups)[static_cast<std::size_t>(g)].spheres) {
+        for (Index i : (*groups)[g].spheres) {
           if (!use(i)) continue;
           const S lb = field.lower_bound(C.col(i)) - radii(i) - padding;
           if (!(lb < threshold())) {
@@ -288,10 +291,8 @@ void collision_report(const R& robot, const CollisionFields<FE, FS>& fields,
   // Self first: it computes the link groups' mean centres that the fields' ball tests use.
   self_pairs.evaluate(report.centers, fields.self_margin, report.self_result);
   const auto& groups = self_pairs.groups();
-  if (report.scratch.order.size() != groups.size()) {  // first use only
-    report.scratch.order.resize(groups.size());
+  if (report.scratch.group_bound.size() != static_cast<Index>(groups.size()))  // first use only
     report.scratch.group_bound.resize(static_cast<Index>(groups.size()));
-  }
   static const std::vector<std::uint8_t> kEveryone;
   detail::field_part(*fields.environment, report.centers, robot.radii(), fields.padding, fields.environment_margin,
                      kEveryone, volume, report.activation_distance, all,

@@ -125,10 +125,10 @@ struct SelfCollisionResult {
   // below the activation distance; otherwise a lower bound that is itself above it.
   S min_clearance = std::numeric_limits<S>::infinity();
   Index closest_i = -1, closest_j = -1;
-  Index link_pairs_tested = 0;    // link pairs whose bounding spheres passed
+  Index link_pairs_tested = 0;    // group (link or cluster) pairs whose bounding balls passed
   Index sphere_pairs_tested = 0;  // sphere pairs whose distance was computed
   Index colliding_pairs = 0;      // pairs with clearance < 0 (padded spheres overlap)
-  Matrix3X<S> group_mean;         // scratch: each link group's mean centre (kept for reuse)
+  Matrix3X<S> group_mean;         // each group's mean centre (the report's field tests reuse it)
 };
 
 /// The sphere pairs of a robot that self-collision tests, grouped by link pair, with the link
@@ -162,14 +162,34 @@ class SelfCollisionPairs {
       }
       groups_[static_cast<std::size_t>(group_of_link[static_cast<std::size_t>(l)])].spheres.push_back(s);
     }
-    // Bounding radius about the group's mean centre, from one configuration: distances between
-    // points of one rigid link do not depend on the configuration.
+    // Centres at one configuration: distances between points of one rigid link do not depend on
+    // the configuration, so bounding radii and the split below hold everywhere.
     auto data = robot.make_data();
     const VectorX<S> q0 = (S(0.5) * (robot.lower_limits() + robot.upper_limits())).unaryExpr([](S v) {
       return std::isfinite(v) ? v : S(0);
     });
     Matrix3X<S> P(3, n);
     sphere_centers(robot, data, q0, P);
+    // Links with many spheres (a hand: 37) are split into clusters of at most kMaxCluster by
+    // halving along the widest axis, so a ball test can clear part of a link near an obstacle.
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+      while (groups_[g].spheres.size() > kMaxCluster) {
+        auto& sp = groups_[g].spheres;
+        Vector3<S> lo = P.col(sp[0]), hi = lo;
+        for (Index s : sp) {
+          lo = lo.cwiseMin(P.col(s));
+          hi = hi.cwiseMax(P.col(s));
+        }
+        Index axis = 0;
+        (hi - lo).maxCoeff(&axis);
+        std::sort(sp.begin(), sp.end(), [&](Index x, Index y) { return P(axis, x) < P(axis, y) || (P(axis, x) == P(axis, y) && x < y); });
+        SphereGroup<S> upper{groups_[g].link, std::vector<Index>(sp.begin() + static_cast<std::ptrdiff_t>(sp.size() / 2), sp.end()), S(0), S(0)};
+        sp.resize(sp.size() / 2);
+        std::sort(sp.begin(), sp.end());
+        std::sort(upper.spheres.begin(), upper.spheres.end());
+        groups_.push_back(std::move(upper));
+      }
+    }
     for (auto& g : groups_) {
       Vector3<S> m = Vector3<S>::Zero();
       for (Index s : g.spheres) m += P.col(s);
@@ -181,25 +201,34 @@ class SelfCollisionPairs {
     }
     for (std::size_t a = 0; a < groups_.size(); ++a)
       for (std::size_t b = a + 1; b < groups_.size(); ++b) {
-        if (acm.allowed(groups_[a].link, groups_[b].link)) continue;
+        if (acm.allowed(groups_[a].link, groups_[b].link)) continue;  // also clusters of one link
         pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
         sphere_pairs_ += static_cast<Index>(groups_[a].spheres.size() * groups_[b].spheres.size());
       }
   }
 
+  /// Largest number of spheres in one group (a link with more is split into clusters).
+  static constexpr std::size_t kMaxCluster = 8;
+
   [[nodiscard]] S padding() const { return padding_; }
   [[nodiscard]] S activation_distance() const { return activation_; }
   [[nodiscard]] Index num_spheres() const { return radius_.size(); }
-  /// The spheres grouped by link (in order of first appearance), with their bounding balls.
+  /// The spheres grouped by link (in order of first appearance; links with more than kMaxCluster
+  /// spheres split into clusters appended at the end), with their bounding balls.
   [[nodiscard]] const std::vector<SphereGroup<S>>& groups() const { return groups_; }
-  /// Link pairs and sphere pairs that may be tested (after the ACM).
+  /// Group pairs (link or cluster pairs) and sphere pairs that may be tested (after the ACM).
   [[nodiscard]] Index num_link_pairs() const { return static_cast<Index>(pairs_.size()); }
   [[nodiscard]] Index num_sphere_pairs() const { return sphere_pairs_; }
   /// All sphere pairs of different links (what brute force without an ACM tests).
   [[nodiscard]] Index num_all_pairs() const {
     const Index n = num_spheres();
     Index same = 0;
-    for (const auto& g : groups_) same += static_cast<Index>(g.spheres.size() * (g.spheres.size() - 1) / 2);
+    std::vector<Index> per_link;
+    for (const auto& g : groups_) {
+      if (static_cast<std::size_t>(g.link) >= per_link.size()) per_link.resize(static_cast<std::size_t>(g.link) + 1, 0);
+      per_link[static_cast<std::size_t>(g.link)] += static_cast<Index>(g.spheres.size());
+    }
+    for (Index c : per_link) same += c * (c - 1) / 2;
     return n * (n - 1) / 2 - same;
   }
 

@@ -88,35 +88,35 @@ class VoxelSdf {
   }
 
   /// A value <= distance(p) for every point p of the ball (c_W, radius): the minimum over the
-  /// coarse blocks (kBlock * kCoarse voxels a side) the ball's box reaches. Outside the region:
-  /// kOutsideDistance (OutsidePolicy::kCollision) or the border bound (kLowerBound).
+  /// blocks of the first pyramid level whose blocks are at least the ball's diameter wide (so the
+  /// ball meets at most 2 x 2 x 2 of them), read from that level's dilated table in one load.
+  /// Outside the region: kOutsideDistance (OutsidePolicy::kCollision) or the border bound
+  /// (kLowerBound).
   template <class D>
   [[nodiscard]] S ball_lower_bound(const Eigen::MatrixBase<D>& c_W, S radius) const {
     const Vector3<S> u = to_grid(c_W);
     const S r = radius * inv_h_;
-    Index lo[3], hi[3];
+    // Level l has blocks of kBlock * 2^l base samples; pick the first at least 2 r + 1 wide.
+    std::size_t level = 0;
+    while (level + 1 < pyramid_.size() && S(kBlock << level) < S(2) * r + S(1)) ++level;
+    const Index side = kBlock << level;
+    const GridDims& dims = pyramid_dims_[level];
+    Index lo[3];
     bool clipped = false;
     for (int a = 0; a < 3; ++a) {
       const S u_lo = u(a) - r, u_hi = u(a) + r;
       if (!(u_lo >= S(-0.5) && u_hi <= hi_(a))) clipped = true;
-      if (!(u_hi >= S(-0.5) && u_lo <= hi_(a))) {  // the whole ball is outside
+      if (!(u_hi >= S(-0.5) && u_lo <= hi_(a)))  // the whole ball is outside
         return policy_ == OutsidePolicy::kLowerBound ? border_min_ : kOutsideDistance<S>;
-      }
-      const S cl = std::max(u_lo, S(0)), ch = std::min(u_hi, S(last_(a)));
-      lo[a] = std::min<Index>(static_cast<Index>(cl), last_(a)) / (kBlock * kCoarse);
-      hi[a] = std::min<Index>(static_cast<Index>(std::max(ch, S(0))), last_(a)) / (kBlock * kCoarse);
+      // Base samples of the ball's points: floor(u) clamped to [0, n - 2].
+      lo[a] = std::clamp<Index>(static_cast<Index>(std::max(u_lo, S(0))), 0, last_(a)) / side;
     }
     if (clipped && policy_ == OutsidePolicy::kCollision) return kOutsideDistance<S>;
-    float m = clipped ? static_cast<float>(border_min_) : std::numeric_limits<float>::infinity();
-    for (Index z = lo[2]; z <= hi[2]; ++z)
-      for (Index y = lo[1]; y <= hi[1]; ++y)
-        for (Index x = lo[0]; x <= hi[0]; ++x)
-          m = std::min(m, coarse_min_[static_cast<std::size_t>(x + coarse_dims_(0) * (y + coarse_dims_(1) * z))]);
-    return S(m);
+    // The ball spans blocks lo..lo+1 at most on each axis (side >= 2 r + 1): one load of the
+    // dilated table, which holds the minimum over those 2 x 2 x 2 blocks.
+    const float m = dilated_[level][static_cast<std::size_t>(lo[0] + dims(0) * (lo[1] + dims(1) * lo[2]))];
+    return clipped ? std::min(S(m), border_min_) : S(m);
   }
-
-  /// Coarse blocks are kCoarse lower-bound blocks a side.
-  static constexpr Index kCoarse = 4;
 
   [[nodiscard]] const GridGeometry<S>& geometry() const { return geometry_; }
   [[nodiscard]] S resolution() const { return geometry_.resolution(); }
@@ -235,15 +235,44 @@ class VoxelSdf {
             }
           block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))] = m;
         }
-    // Coarse level: the minimum of kCoarse^3 blocks.
-    for (int a = 0; a < 3; ++a) coarse_dims_(a) = (block_dims_(a) - 1) / kCoarse + 1;
-    coarse_min_.assign(static_cast<std::size_t>(coarse_dims_.prod()), std::numeric_limits<float>::infinity());
-    for (Index bz = 0; bz < block_dims_(2); ++bz)
-      for (Index by = 0; by < block_dims_(1); ++by)
-        for (Index bx = 0; bx < block_dims_(0); ++bx) {
-          float& c = coarse_min_[static_cast<std::size_t>(bx / kCoarse + coarse_dims_(0) * (by / kCoarse + coarse_dims_(1) * (bz / kCoarse)))];
-          c = std::min(c, block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))]);
-        }
+    // Pyramid: level 0 is the block table, level l + 1 the minimum of 2 x 2 x 2 blocks of level
+    // l, up to blocks of 64 base samples (64 cm at 1 cm).
+    pyramid_.clear();
+    pyramid_dims_.clear();
+    pyramid_.push_back(block_min_);
+    pyramid_dims_.push_back(block_dims_);
+    while ((kBlock << (pyramid_.size() - 1)) < 64) {
+      const GridDims& d0 = pyramid_dims_.back();
+      const GridDims d1 = (d0 + 1) / 2;
+      std::vector<float> next(static_cast<std::size_t>(d1.prod()), std::numeric_limits<float>::infinity());
+      const std::vector<float>& prev = pyramid_.back();
+      for (Index z = 0; z < d0(2); ++z)
+        for (Index y = 0; y < d0(1); ++y)
+          for (Index x = 0; x < d0(0); ++x) {
+            float& c = next[static_cast<std::size_t>(x / 2 + d1(0) * (y / 2 + d1(1) * (z / 2)))];
+            c = std::min(c, prev[static_cast<std::size_t>(x + d0(0) * (y + d0(1) * z))]);
+          }
+      pyramid_.push_back(std::move(next));
+      pyramid_dims_.push_back(d1);
+    }
+    // Dilated copies: entry b = min over blocks b + {0, 1}^3 (clipped to the table).
+    dilated_.clear();
+    for (std::size_t l = 0; l < pyramid_.size(); ++l) {
+      const GridDims& d = pyramid_dims_[l];
+      const std::vector<float>& t = pyramid_[l];
+      std::vector<float> out(t.size());
+      for (Index z = 0; z < d(2); ++z)
+        for (Index y = 0; y < d(1); ++y)
+          for (Index x = 0; x < d(0); ++x) {
+            float m = std::numeric_limits<float>::infinity();
+            for (Index dz = 0; dz < 2 && z + dz < d(2); ++dz)
+              for (Index dy = 0; dy < 2 && y + dy < d(1); ++dy)
+                for (Index dx = 0; dx < 2 && x + dx < d(0); ++dx)
+                  m = std::min(m, t[static_cast<std::size_t>(x + dx + d(0) * (y + dy + d(1) * (z + dz)))]);
+            out[static_cast<std::size_t>(x + d(0) * (y + d(1) * z))] = m;
+          }
+      dilated_.push_back(std::move(out));
+    }
   }
 
   template <class D>
@@ -284,8 +313,11 @@ class VoxelSdf {
   std::vector<float> values_;
   OutsidePolicy policy_ = OutsidePolicy::kCollision;
   S border_min_ = S(0);
-  std::vector<float> block_min_, coarse_min_;
-  GridDims block_dims_ = GridDims::Zero(), coarse_dims_ = GridDims::Zero();
+  std::vector<float> block_min_;
+  GridDims block_dims_ = GridDims::Zero();
+  std::vector<std::vector<float>> pyramid_;  // block minima at block sides kBlock * 2^l
+  std::vector<std::vector<float>> dilated_;  // per level: minima over 2 x 2 x 2 blocks
+  std::vector<GridDims> pyramid_dims_;
   Vector3<S> hi_ = Vector3<S>::Zero();           // n - 1/2 per axis: the region's top in u
   Eigen::Array<Index, 3, 1> last_ = GridDims::Zero();  // n - 2: the last base sample
   Vector3<S> c000_G_;

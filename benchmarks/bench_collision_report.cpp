@@ -1,0 +1,268 @@
+// Collision on Centauro in the shelf scene (thesis ch. 4.4.1, 4.5.1), one run so that ratios are
+// meaningful: the environment field's build at 1 cm (the thesis: 0.32 s on an i7-6700HQ); the
+// per-configuration cost of 112 spheres against the environment and static-body fields (with
+// exact lower bounds, every sphere exactly, with gradients), self-collision (with its pair
+// counts) against brute force, the whole collision_report, and the same configurations checked
+// exactly by FCL's broadphase (unpadded spheres against the exact scene).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "motiongen/collision/collision.hpp"
+#include "motiongen/collision/fcl.hpp"
+#include "motiongen/collision/scene_file.hpp"
+#include "motiongen/core/rng.hpp"
+#include "motiongen/kinematics/urdf.hpp"
+
+namespace {
+
+using namespace motiongen;
+using namespace motiongen::collision;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+const kinematics::Model<double>& centauro() {
+  static const kinematics::Model<double> model =
+      kinematics::ModelBuilder<double>(
+          kinematics::load_urdf_file(std::string(MOTIONGEN_MODELS_DIR) + "/centauro/centauro.urdf"))
+          .lock_joints({{"torso_yaw", 0.0}})
+          .build();
+  return model;
+}
+
+const Scene<double>& shelf() {
+  static const Scene<double> scene = load_scene(std::string(MOTIONGEN_MODELS_DIR) + "/../scenes/shelf_easy.json");
+  return scene;
+}
+
+struct World {
+  SphereRobot<double> robot{centauro()};
+  EnvironmentField<double> env_field = build_environment_field(shelf());
+  const VoxelSdf<double>& env = env_field.sdf();
+  StaticBodyField<double> body{centauro(), StaticBodyOptions<double>{}};
+  AllowedCollisionMatrix acm = make_acm(robot);
+  SelfCollisionPairs<double> self{robot, acm, 0.01};
+  CollisionFields<VoxelSdf<double>, VoxelSdf<double>> fields;
+  std::vector<VectorXd> configurations;  // a pool the loops cycle through
+
+  FclScene exact{shelf()};
+
+  World() {
+    fields = make_collision_fields(env, shelf().environment_margin, body.field(), shelf().static_body_margin,
+                                   shelf().padding);
+    fields.static_body_spheres = body.sphere_mask(robot);
+    // Straight joint-space paths, 16 points each (the coherent sequence a trajectory optimizer
+    // evaluates), between random configurations near the home pose (normal, 0.6 rad per joint,
+    // within the limits) that are free with their margins, as a planning problem's start and
+    // goal are; points along the paths may collide.
+    Rng rng(1);
+    CollisionReport<SphereRobot<double>> report(robot);
+    long tries = 0;
+    auto random_q = [&] {
+      for (;;) {
+        VectorXd q(robot.dof());
+        const VectorXd home = centauro().neutral_configuration();
+        for (int i = 0; i < robot.dof(); ++i)
+          q(i) = std::clamp(home(i) + 0.6 * rng.normal(), robot.lower_limits()(i), robot.upper_limits()(i));
+        collision_report(robot, fields, self, q, report);
+        ++tries;
+        if (report.environment.within_margin == 0 && report.static_body.within_margin == 0 &&
+            report.environment.outside_count == 0)
+          return q;
+        if (tries > 200000) throw std::runtime_error("bench_collision_report: no free configuration found");
+      }
+    };
+    for (int path = 0; path < 16; ++path) {
+      const VectorXd a = random_q(), b = random_q();
+      for (int k = 0; k < 16; ++k) configurations.push_back(a + (b - a) * (k / 15.0));
+    }
+  }
+  static AllowedCollisionMatrix make_acm(const SphereRobot<double>& r) {
+    auto acm = AllowedCollisionMatrix::adjacent_and_rigid(centauro());
+    acm.allow_overlapping_at(r, centauro().neutral_configuration(), 0.01);
+    return acm;
+  }
+};
+
+const World& world() {
+  static const World w;
+  return w;
+}
+
+// Sphere centres of the whole pool, computed once, so field queries are timed alone.
+const std::vector<Matrix3X<double>>& pool_centres() {
+  static const std::vector<Matrix3X<double>> pool = [] {
+    const World& w = world();
+    auto data = w.robot.make_data();
+    std::vector<Matrix3X<double>> out;
+    for (const auto& q : w.configurations) {
+      Matrix3X<double> P(3, w.robot.num_spheres());
+      sphere_centers(w.robot, data, q, P);
+      out.push_back(P);
+    }
+    return out;
+  }();
+  return pool;
+}
+
+void BM_SphereCenters112(benchmark::State& state) {
+  const World& w = world();
+  auto data = w.robot.make_data();
+  Matrix3X<double> P(3, w.robot.num_spheres());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    sphere_centers(w.robot, data, w.configurations[k++ % w.configurations.size()], P);
+    benchmark::DoNotOptimize(P.data());
+  }
+}
+BENCHMARK(BM_SphereCenters112);
+
+// Link-group mean centres of the pool (what the self-collision pass computes first).
+const std::vector<Matrix3X<double>>& pool_group_means() {
+  static const std::vector<Matrix3X<double>> pool = [] {
+    std::vector<Matrix3X<double>> out;
+    SelfCollisionResult<double> r;
+    for (const auto& P : pool_centres()) {
+      world().self.evaluate(P, 0.01, r);
+      out.push_back(r.group_mean);
+    }
+    return out;
+  }();
+  return pool;
+}
+
+// Both fields for 112 given centres. kMode 0: exact lower bounds first (the default path), min
+// clearance exact; 1: the same, exact only below 10 cm (activation = d_max); 2: every sphere's
+// exact value; 3: every value and gradient.
+template <int kMode>
+void BM_TwoFields112(benchmark::State& state) {
+  const World& w = world();
+  const auto& pool = pool_centres();
+  const auto& means = pool_group_means();
+  const Index n = w.robot.num_spheres();
+  VectorXd dist(n);
+  Matrix3X<double> G(3, n);
+  CollisionPart<double> env, body;
+  env.penetration = body.penetration = VectorXd::Zero(n);
+  collision::detail::BoundScratch<double> scratch;
+  scratch.group_bound.resize(Index(w.self.groups().size()));
+  const double volume = w.robot.total_volume();
+  const double activation = kMode == 1 ? 0.1 : std::numeric_limits<double>::infinity();
+  static const std::vector<std::uint8_t> everyone;
+  std::size_t k = 0;
+  double exact = 0, outside = 0, near = 0;
+  for (auto _ : state) {
+    const std::size_t c = k++ % pool.size();
+    collision::detail::field_part(w.env, pool[c], w.robot.radii(), 0.01, 0.05, everyone, volume, activation, kMode >= 2,
+                                  kMode == 3 ? &G : nullptr, &w.self.groups(), &means[c], dist, scratch, env);
+    collision::detail::field_part(w.body.field(), pool[c], w.robot.radii(), 0.01, 0.01, w.fields.static_body_spheres,
+                                  volume, activation, kMode >= 2, kMode == 3 ? &G : nullptr, &w.self.groups(),
+                                  &means[c], dist, scratch, body);
+    benchmark::DoNotOptimize(env.eta);
+    benchmark::DoNotOptimize(body.eta);
+    exact += double(env.exact_queries + body.exact_queries);
+    outside += double(env.outside_count);
+    near += double(env.within_margin + body.within_margin);
+  }
+  state.counters["exact_per_config"] = exact / double(state.iterations());
+  state.counters["outside_per_config"] = outside / double(state.iterations());
+  state.counters["within_margin_per_config"] = near / double(state.iterations());
+}
+void BM_TwoFields112_Bounded(benchmark::State& s) { BM_TwoFields112<0>(s); }
+void BM_TwoFields112_BoundedActivation10cm(benchmark::State& s) { BM_TwoFields112<1>(s); }
+void BM_TwoFields112_EverySphere(benchmark::State& s) { BM_TwoFields112<2>(s); }
+void BM_TwoFields112_Gradients(benchmark::State& s) { BM_TwoFields112<3>(s); }
+BENCHMARK(BM_TwoFields112_Bounded);
+BENCHMARK(BM_TwoFields112_BoundedActivation10cm);
+BENCHMARK(BM_TwoFields112_EverySphere);
+BENCHMARK(BM_TwoFields112_Gradients);
+
+void BM_SelfCollision112(benchmark::State& state) {
+  const World& w = world();
+  const auto& pool = pool_centres();
+  SelfCollisionResult<double> r;
+  std::size_t k = 0;
+  double tested = 0;
+  for (auto _ : state) {
+    w.self.evaluate(pool[k++ % pool.size()], 0.01, r);
+    benchmark::DoNotOptimize(r.min_clearance);
+    tested += double(r.sphere_pairs_tested);
+  }
+  state.counters["pairs_admitted"] = double(w.self.num_sphere_pairs());
+  state.counters["pairs_all"] = double(w.self.num_all_pairs());
+  state.counters["pairs_tested"] = tested / double(state.iterations());
+}
+BENCHMARK(BM_SelfCollision112);
+
+// Brute force over every sphere pair of different links (what the ACM and the link pre-test save).
+void BM_SelfCollision112_BruteForce(benchmark::State& state) {
+  const World& w = world();
+  const auto& pool = pool_centres();
+  const Index n = w.robot.num_spheres();
+  VectorXd pen(n);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& P = pool[k++ % pool.size()];
+    pen.setZero();
+    for (Index i = 0; i < n; ++i)
+      for (Index j = i + 1; j < n; ++j) {
+        if (w.robot.sphere_link(i) == w.robot.sphere_link(j)) continue;
+        const double o = w.robot.radii()(i) + w.robot.radii()(j) + 0.03 - (P.col(i) - P.col(j)).norm();
+        if (o > 0) {
+          pen(i) = std::max(pen(i), o);
+          pen(j) = std::max(pen(j), o);
+        }
+      }
+    benchmark::DoNotOptimize(pen.data());
+  }
+}
+BENCHMARK(BM_SelfCollision112_BruteForce);
+
+// The whole call the planner makes per configuration: FK to centres, both fields, self.
+void BM_CollisionReport(benchmark::State& state) {
+  const World& w = world();
+  CollisionReport<SphereRobot<double>> report(w.robot);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    collision_report(w.robot, w.fields, w.self, w.configurations[k++ % w.configurations.size()], report);
+    benchmark::DoNotOptimize(report.environment.eta);
+  }
+}
+BENCHMARK(BM_CollisionReport);
+
+// FCL's broadphase on the same configurations: FK to centres, then the exact verdict.
+void BM_FclCheck112(benchmark::State& state) {
+  const World& w = world();
+  FclSphereSet spheres(w.exact, w.robot.radii());
+  FclCheckResult result;
+  auto data = w.robot.make_data();
+  Matrix3X<double> P(3, w.robot.num_spheres());
+  std::size_t k = 0;
+  double colliding = 0;
+  for (auto _ : state) {
+    sphere_centers(w.robot, data, w.configurations[k++ % w.configurations.size()], P);
+    spheres.check(P, result);
+    colliding += result.in_collision;
+  }
+  state.counters["colliding_fraction"] = colliding / double(state.iterations());
+}
+BENCHMARK(BM_FclCheck112);
+
+void BM_EnvironmentFieldBuild_ShelfEasy1cm(benchmark::State& state) {
+  double edt = 0;
+  for (auto _ : state) {
+    const auto field = build_environment_field(shelf());
+    edt += field.stats().edt_ms;
+    benchmark::DoNotOptimize(field.sdf().values().data());
+  }
+  state.counters["edt_ms"] = edt / double(state.iterations());
+  state.counters["voxels"] = double(world().env_field.stats().voxels);
+}
+BENCHMARK(BM_EnvironmentFieldBuild_ShelfEasy1cm)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();

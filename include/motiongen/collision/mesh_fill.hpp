@@ -1,0 +1,556 @@
+// Triangle meshes as obstacles of voxel fields: a closedness check, conservative rasterization
+// into an OccupancyGrid (as a surface or as a solid) and an exact, brute-force signed distance
+// for tests and exact checks. Issue 5 ("Distance fields", meshes); thesis ch. 4.4.1 (the
+// environment SDF at 1 cm); collision-notes.md sec. 2.3 (thin obstacles must not vanish).
+//
+// Surface. A voxel is marked when the exact distance from its centre to a triangle is
+// <= sqrt(3)/2 h, the rule OccupancyGrid::add applies to primitives (voxel_grid.hpp): every voxel
+// a triangle touches is marked, so sheets thinner than a voxel never vanish. Each triangle visits
+// only the voxel columns over its footprint along its dominant normal axis, at most 4 voxels a
+// column, so the cost is O(touched voxels), not O(bounding box).
+//
+// Solid. The surface, plus every voxel whose centre lies inside. Inside is a winding number
+// along voxel rows parallel to the grid's x axis: each triangle adds a signed crossing to the
+// rows its yz-projection covers, and a centre is inside when the crossings beyond it sum to a
+// non-zero value (so overlapping closed shells fill their union). Rows through vertices and
+// edges are resolved by simulation of simplicity: a row is treated as shifted by (eps, eps^2) in
+// (y, z), and every edge function is evaluated in one canonical vertex order, so an edge shared
+// by two triangles counts for exactly one of them. A row whose crossings do not sum to zero
+// (round-off on near-degenerate input) falls back to the generalized winding number per voxel.
+// Cost: O(triangles x touched voxels + covered rows + voxels). Filling a solid needs a closed
+// mesh: every undirected edge shared by exactly two faces that traverse it in opposite
+// directions (the first bad edge is reported).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "motiongen/collision/voxel_grid.hpp"
+#include "motiongen/kinematics/mesh.hpp"
+
+namespace motiongen::collision {
+
+enum class MeshFill {
+  kSolid,    // closed mesh: the voxels it touches and the voxels inside it
+  kSurface,  // any triangle set: only the voxels the triangles touch
+};
+
+/// Result of the closedness check. When `closed` is false, the first bad edge (the one whose
+/// lowest-numbered face is lowest) is described by its vertices, faces and `problem`.
+struct MeshClosedness {
+  bool closed = true;
+  Index edges = 0;                   // undirected edges
+  int vertex_a = -1, vertex_b = -1;  // the bad edge, vertex_a < vertex_b
+  int face = -1;                     // the bad edge's lowest face
+  int other_face = -1;               // "orientation": the face that traverses it the same way
+  int uses = 0;                      // faces that use the edge
+  const char* problem = "";          // "boundary", "non-manifold" or "orientation"
+
+  [[nodiscard]] std::string describe() const {
+    if (closed) return "closed";
+    const std::string edge =
+        motiongen::detail::concat("edge (", vertex_a, ", ", vertex_b, ") of face ", face);
+    if (std::string_view(problem) == "boundary")
+      return edge + " is used by 1 face only (the mesh has a hole)";
+    if (std::string_view(problem) == "non-manifold")
+      return motiongen::detail::concat(edge, " is used by ", uses, " faces (non-manifold)");
+    return motiongen::detail::concat(edge, " is traversed in the same direction by face ",
+                                     other_face, " (inconsistent orientation: a face is flipped)");
+  }
+};
+
+/// What add_mesh did: the RasterStats of primitives, plus the row crossings of a solid fill and
+/// the rows that needed the winding-number fallback (0 on well-formed meshes).
+struct MeshRasterStats : RasterStats {
+  Index crossings = 0;
+  Index fallback_rows = 0;
+};
+
+/// Checks indices and finiteness; throws an Error naming `mesh_name` on bad input.
+template <class S>
+void check_mesh(const kinematics::TriangleMesh<S>& mesh, std::string_view mesh_name);
+
+/// Closedness: every undirected edge shared by exactly two faces with opposite orientation.
+template <class S>
+[[nodiscard]] MeshClosedness mesh_closedness(const kinematics::TriangleMesh<S>& mesh,
+                                             std::string_view mesh_name = "mesh");
+
+/// Throws an Error naming the mesh and its first bad edge unless it is closed.
+template <class S>
+void check_closed_mesh(const kinematics::TriangleMesh<S>& mesh,
+                       std::string_view mesh_name = "mesh");
+
+/// Marks the voxels of `grid` that the mesh touches (kSurface), and those inside it (kSolid, which
+/// needs a closed mesh). `mesh_O` is in the object frame O, posed in the world by `X_W_O`.
+/// `touches_border` as for primitives: the mesh reaches the outer voxel layer.
+template <class S>
+MeshRasterStats add_mesh(OccupancyGrid<S>& grid, const kinematics::TriangleMesh<S>& mesh_O,
+                         const Pose<S>& X_W_O, MeshFill fill, std::string_view mesh_name = "mesh");
+
+/// Generalized winding number of a point (sum of the faces' solid angles / 4 pi): +-1 inside a
+/// closed mesh (sign by orientation), 0 outside. Exact, O(faces).
+template <class S>
+[[nodiscard]] S winding_number(const Matrix3X<S>& vertices,
+                               const Eigen::Matrix<int, 3, Eigen::Dynamic>& faces,
+                               const Vector3<S>& p);
+
+/// Closest point of triangle (a, b, c) to p (also for degenerate triangles).
+template <class S>
+[[nodiscard]] Vector3<S> closest_point_on_triangle(const Vector3<S>& p, const Vector3<S>& a,
+                                                   const Vector3<S>& b, const Vector3<S>& c);
+
+/// Exact signed distance of a closed mesh (brute force over all faces per query: for tests,
+/// references and exact checks, not for the planner's hot loop). Negative inside, by the
+/// generalized winding number; the gradient is the unit vector from the nearest surface point
+/// (the nearest face's normal on the surface).
+template <class S = double>
+class MeshSdf {
+ public:
+  using Scalar = S;
+  static constexpr const char* kName = "MeshSdf";
+
+  MeshSdf(const kinematics::TriangleMesh<S>& mesh_O, const Pose<S>& X_W_O,
+          std::string_view mesh_name = "mesh")
+      : faces_(mesh_O.faces) {
+    check_closed_mesh(mesh_O, mesh_name);
+    const std::string pose_what = std::string(mesh_name) + ": pose X_W_O";
+    detail::check_pose(X_W_O, pose_what.c_str());
+    vertices_.resize(3, mesh_O.vertices.cols());
+    for (Index v = 0; v < mesh_O.vertices.cols(); ++v) {
+      vertices_.col(v) = X_W_O * mesh_O.vertices.col(v);
+      bounds_.extend(Vector3<S>(vertices_.col(v)));
+    }
+  }
+
+  [[nodiscard]] S distance(const Vector3<S>& p_W, Vector3<S>* grad_W = nullptr) const {
+    detail::check_query_point(p_W, kName);
+    return eval(p_W, grad_W);
+  }
+
+  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W,
+                          Eigen::Ref<VectorX<S>> d) const {
+    detail::check_batch<S>(P_W, d.size(), kName);
+    for (Index i = 0; i < P_W.cols(); ++i) d(i) = eval(P_W.col(i), nullptr);
+    return {};
+  }
+
+  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
+                          Eigen::Ref<Matrix3X<S>> G_W) const {
+    detail::check_batch<S>(P_W, d.size(), kName);
+    check_size(G_W.cols(), P_W.cols(), kName, "::distances: gradients G_W (columns)");
+    Vector3<S> g;
+    for (Index i = 0; i < P_W.cols(); ++i) {
+      d(i) = eval(P_W.col(i), &g);
+      G_W.col(i) = g;
+    }
+    return {};
+  }
+
+  [[nodiscard]] AlignedBox3<S> bounds() const { return bounds_; }
+
+  /// Unchecked evaluation (the caller validated p_W).
+  S eval(const Vector3<S>& p_W, Vector3<S>* grad_W) const {
+    S best = std::numeric_limits<S>::infinity();
+    Vector3<S> best_q = p_W;
+    Index best_f = 0;
+    for (Index f = 0; f < faces_.cols(); ++f) {
+      const Vector3<S> q =
+          closest_point_on_triangle<S>(p_W, vertices_.col(faces_(0, f)),
+                                       vertices_.col(faces_(1, f)), vertices_.col(faces_(2, f)));
+      const S d2 = (p_W - q).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        best_q = q;
+        best_f = f;
+      }
+    }
+    const S sign = std::abs(winding_number<S>(vertices_, faces_, p_W)) > S(0.5) ? S(-1) : S(1);
+    const S d = std::sqrt(best);
+    if (grad_W != nullptr) {
+      if (d > S(0)) {
+        *grad_W = sign * (p_W - best_q) / d;
+      } else {  // on the surface: the face normal (outward for a counter-clockwise face)
+        const Vector3<S> a = vertices_.col(faces_(0, best_f));
+        const Vector3<S> n =
+            (vertices_.col(faces_(1, best_f)) - a).cross(vertices_.col(faces_(2, best_f)) - a);
+        *grad_W = n.norm() > S(0) ? Vector3<S>(n.normalized()) : Vector3<S>::UnitZ();
+      }
+    }
+    return sign * d;
+  }
+
+ private:
+  Matrix3X<S> vertices_;  // world frame
+  Eigen::Matrix<int, 3, Eigen::Dynamic> faces_;
+  AlignedBox3<S> bounds_;
+};
+
+static_assert(SignedDistanceField<MeshSdf<double>>);
+static_assert(SignedDistanceField<MeshSdf<float>>);
+
+// ---- implementation ---------------------------------------------------------------------------
+
+namespace detail {
+
+/// One side of an edge of a projected triangle (simulation of simplicity, see the header).
+template <class S>
+struct EdgeSide {
+  S value;   // edge function at the row's centre (y, z); 0 when the centre is on the edge
+  int side;  // +-1 after the (eps, eps^2) shift; 0 only for an edge that projects to a point
+};
+
+/// Edge function of edge i -> j of the yz-projection at (ty, tz), evaluated in the canonical
+/// order (lower vertex index first) and negated for the other direction, so that the two faces
+/// of a shared edge see exactly opposite values.
+template <class S>
+EdgeSide<S> edge_side(const Matrix3X<S>& U, int i, int j, S ty, S tz) {
+  const bool flip = i > j;
+  if (flip) std::swap(i, j);
+  const S py = U(1, i), pz = U(2, i);
+  const S dy = U(1, j) - py, dz = U(2, j) - pz;
+  S value = dy * (tz - pz) - dz * (ty - py);
+  int side = value > S(0) ? 1 : value < S(0) ? -1 : 0;
+  // On the edge: the shift (eps, eps^2) changes the value by -dz eps + dy eps^2.
+  if (side == 0) side = dz != S(0) ? (dz < S(0) ? 1 : -1) : (dy > S(0) ? 1 : dy < S(0) ? -1 : 0);
+  if (flip) {
+    value = -value;
+    side = -side;
+  }
+  return {value, side};
+}
+
+/// floor / ceil of a voxel coordinate, clamped to [-1, n] before the cast (no overflow).
+template <class S>
+Index floor_index(S x, Index n) {
+  return static_cast<Index>(std::floor(std::clamp(x, S(-1), S(n))));
+}
+template <class S>
+Index ceil_index(S x, Index n) {
+  return static_cast<Index>(std::ceil(std::clamp(x, S(-1), S(n))));
+}
+
+/// The extent [lo, hi] of coordinate v over the part of a planar triangle, vertices (pu, pv),
+/// whose u lies in [u_lo, u_hi]; false when that part is empty. The part is convex, so its
+/// extremes are triangle vertices inside the slab or edge crossings of the slab's two sides.
+/// This keeps the candidate voxels of a sliver triangle near the sliver, not its bounding box.
+template <class S>
+bool slab_extent(const std::array<S, 3>& pu, const std::array<S, 3>& pv, S u_lo, S u_hi, S& lo,
+                 S& hi) {
+  lo = std::numeric_limits<S>::infinity();
+  hi = -lo;
+  auto take = [&](S v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (pu[i] >= u_lo && pu[i] <= u_hi) take(pv[i]);
+    const int j = (i + 1) % 3;
+    const S du = pu[j] - pu[i];
+    if (du == S(0)) continue;
+    for (const S side : {u_lo, u_hi}) {
+      const S t = (side - pu[i]) / du;
+      if (t >= S(0) && t <= S(1)) take(pv[i] + t * (pv[j] - pv[i]));
+    }
+  }
+  return lo <= hi;
+}
+
+template <class S>
+void mark_voxel(OccupancyGrid<S>& grid, Index i, Index j, Index k, RasterStats& stats) {
+  if (!grid.occupied(i, j, k)) {
+    grid.set_occupied(i, j, k);
+    ++stats.marked;
+  }
+  const GridDims& n = grid.geometry().dims();
+  if (i == 0 || j == 0 || k == 0 || i == n(0) - 1 || j == n(1) - 1 || k == n(2) - 1)
+    stats.touches_border = true;
+}
+
+/// Conservative surface marking; U holds the vertices in voxel units of the grid frame (voxel
+/// (i, j, k) has its centre at (i, j, k) + 1/2).
+template <class S>
+void mark_surface(OccupancyGrid<S>& grid, const Matrix3X<S>& U,
+                  const Eigen::Matrix<int, 3, Eigen::Dynamic>& faces, RasterStats& stats) {
+  const GridDims& n = grid.geometry().dims();
+  const S reach = S(0.8660254037844386);  // sqrt(3)/2 voxel: circumscribed radius of a voxel
+  const S reach2 = S(0.75);
+  const S slack = S(1e-4);  // widens the candidate ranges; the exact distance decides
+  for (Index f = 0; f < faces.cols(); ++f) {
+    const Vector3<S> a = U.col(faces(0, f)), b = U.col(faces(1, f)), c = U.col(faces(2, f));
+    Eigen::Array<Index, 3, 1> lo, hi;
+    bool empty = false;
+    for (int ax = 0; ax < 3; ++ax) {
+      const S t_lo = std::min({a(ax), b(ax), c(ax)}) - reach - S(0.5) - slack;
+      const S t_hi = std::max({a(ax), b(ax), c(ax)}) + reach - S(0.5) + slack;
+      lo(ax) = std::max<Index>(0, ceil_index(t_lo, n(ax)));
+      hi(ax) = std::min<Index>(n(ax) - 1, floor_index(t_hi, n(ax)));
+      empty = empty || lo(ax) > hi(ax);
+    }
+    if (empty) continue;
+    const Vector3<S> nrm = (b - a).cross(c - a);
+    int w = 0;
+    nrm.cwiseAbs().maxCoeff(&w);
+    const int u = (w + 1) % 3, v = (w + 2) % 3;
+    // A degenerate face has no plane: its whole box is the candidate set (rare, small).
+    const bool flat = !(std::abs(nrm(w)) >
+                        S(1e-12) * std::max(S(1), (b - a).squaredNorm() + (c - a).squaredNorm()));
+    const S half = flat ? S(0) : reach * nrm.norm() / std::abs(nrm(w)) + slack;
+    const std::array<S, 3> pu = {a(u), b(u), c(u)}, pv = {a(v), b(v), c(v)};
+    Eigen::Array<Index, 3, 1> ijk;
+    for (ijk(u) = lo(u); ijk(u) <= hi(u); ++ijk(u)) {
+      // A centre within `reach` of the triangle projects within `reach` of its projection.
+      Index v_lo = lo(v), v_hi = hi(v);
+      if (!flat) {
+        const S cu = S(ijk(u)) + S(0.5);
+        S e_lo, e_hi;
+        if (!slab_extent(pu, pv, cu - reach - slack, cu + reach + slack, e_lo, e_hi)) continue;
+        v_lo = std::max(v_lo, ceil_index(e_lo - reach - slack - S(0.5), n(v)));
+        v_hi = std::min(v_hi, floor_index(e_hi + reach + slack - S(0.5), n(v)));
+      }
+      for (ijk(v) = v_lo; ijk(v) <= v_hi; ++ijk(v)) {
+        Index k_lo = lo(w), k_hi = hi(w);
+        if (!flat) {
+          // Centres within `reach` of the triangle lie within `reach` of its plane: a short run
+          // of at most 4 voxels along the dominant axis w.
+          const S cu = S(ijk(u)) + S(0.5), cv = S(ijk(v)) + S(0.5);
+          const S cw = a(w) - (nrm(u) * (cu - a(u)) + nrm(v) * (cv - a(v))) / nrm(w);
+          k_lo = std::max(k_lo, ceil_index(cw - half - S(0.5), n(w)));
+          k_hi = std::min(k_hi, floor_index(cw + half - S(0.5), n(w)));
+        }
+        for (ijk(w) = k_lo; ijk(w) <= k_hi; ++ijk(w)) {
+          const Vector3<S> centre = ijk.template cast<S>().matrix() + Vector3<S>::Constant(S(0.5));
+          if ((centre - closest_point_on_triangle<S>(centre, a, b, c)).squaredNorm() <= reach2)
+            mark_voxel(grid, ijk(0), ijk(1), ijk(2), stats);
+        }
+      }
+    }
+  }
+}
+
+template <class S>
+struct RowCrossing {
+  Index row;  // j + ny k
+  S x;        // where the row meets the face, in voxel units
+  int sign;   // sign of the face normal's x component
+};
+
+/// Marks the voxels whose centre lies inside (see the header).
+template <class S>
+void fill_interior(OccupancyGrid<S>& grid, const Matrix3X<S>& U,
+                   const Eigen::Matrix<int, 3, Eigen::Dynamic>& faces, MeshRasterStats& stats) {
+  const GridDims& n = grid.geometry().dims();
+  const S slack = S(1e-4);  // widens the candidate rows; the exact edge tests decide
+  std::vector<RowCrossing<S>> crossings;
+  for (Index f = 0; f < faces.cols(); ++f) {
+    const int ia = faces(0, f), ib = faces(1, f), ic = faces(2, f);
+    const std::array<S, 3> py = {U(1, ia), U(1, ib), U(1, ic)}, pz = {U(2, ia), U(2, ib), U(2, ic)};
+    const Index k_lo =
+        std::max<Index>(0, ceil_index(std::min({pz[0], pz[1], pz[2]}) - S(0.5) - slack, n(2)));
+    const Index k_hi = std::min<Index>(
+        n(2) - 1, floor_index(std::max({pz[0], pz[1], pz[2]}) - S(0.5) + slack, n(2)));
+    for (Index k = k_lo; k <= k_hi; ++k) {
+      // The rows of this layer that can meet the face: its slice at z = k + 1/2.
+      S y_lo, y_hi;
+      if (!slab_extent(pz, py, S(k) + S(0.5) - slack, S(k) + S(0.5) + slack, y_lo, y_hi)) continue;
+      const Index j_lo = std::max<Index>(0, ceil_index(y_lo - S(0.5) - slack, n(1)));
+      const Index j_hi = std::min<Index>(n(1) - 1, floor_index(y_hi - S(0.5) + slack, n(1)));
+      for (Index j = j_lo; j <= j_hi; ++j) {
+        const S ty = S(j) + S(0.5), tz = S(k) + S(0.5);
+        // Edge functions opposite each vertex: the unnormalized barycentric coordinates.
+        const EdgeSide<S> ea = edge_side(U, ib, ic, ty, tz);
+        const EdgeSide<S> eb = edge_side(U, ic, ia, ty, tz);
+        const EdgeSide<S> ec = edge_side(U, ia, ib, ty, tz);
+        if (ea.side == 0 || ea.side != eb.side || eb.side != ec.side) continue;
+        const S sum = ea.value + eb.value + ec.value;  // twice the projected signed area
+        if (!(sum * S(ea.side) > S(0))) continue;      // degenerate projection
+        const S x = (ea.value * U(0, ia) + eb.value * U(0, ib) + ec.value * U(0, ic)) / sum;
+        crossings.push_back({j + n(1) * k, x, ea.side});
+      }
+    }
+  }
+  stats.crossings = static_cast<Index>(crossings.size());
+  std::sort(crossings.begin(), crossings.end(),
+            [](const RowCrossing<S>& l, const RowCrossing<S>& r) {
+              return l.row != r.row ? l.row < r.row : l.x < r.x;
+            });
+  for (std::size_t first = 0; first < crossings.size();) {
+    std::size_t last = first;
+    int total = 0;
+    while (last < crossings.size() && crossings[last].row == crossings[first].row)
+      total += crossings[last++].sign;
+    const Index j = crossings[first].row % n(1), k = crossings[first].row / n(1);
+    if (total != 0) {
+      // Inconsistent row (round-off): decide each voxel by the exact winding number.
+      ++stats.fallback_rows;
+      for (Index i = 0; i < n(0); ++i)
+        if (std::abs(winding_number<S>(
+                U, faces, Vector3<S>(S(i) + S(0.5), S(j) + S(0.5), S(k) + S(0.5)))) > S(0.5))
+          mark_voxel(grid, i, j, k, stats);
+    } else {
+      // Winding number of the centres between crossings m and m + 1: minus the prefix sum.
+      int prefix = 0;
+      for (std::size_t m = first; m + 1 < last; ++m) {
+        prefix += crossings[m].sign;
+        if (prefix == 0) continue;
+        // Centres i + 1/2 strictly between the two crossings (a centre on the surface is
+        // marked by the surface pass anyway).
+        const Index i_lo = std::max<Index>(0, floor_index(crossings[m].x - S(0.5), n(0)) + 1);
+        const Index i_hi =
+            std::min<Index>(n(0) - 1, ceil_index(crossings[m + 1].x - S(0.5), n(0)) - 1);
+        for (Index i = i_lo; i <= i_hi; ++i) mark_voxel(grid, i, j, k, stats);
+      }
+    }
+    first = last;
+  }
+}
+
+}  // namespace detail
+
+template <class S>
+void check_mesh(const kinematics::TriangleMesh<S>& mesh, std::string_view mesh_name) {
+  check(mesh.faces.cols() > 0 && mesh.vertices.cols() >= 3, mesh_name, ": the mesh is empty (",
+        mesh.vertices.cols(), " vertices, ", mesh.faces.cols(), " faces)");
+  check_finite(mesh.vertices, mesh_name, ": vertices");
+  const Index nv = mesh.vertices.cols();
+  for (Index f = 0; f < mesh.faces.cols(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int v = mesh.faces(c, f);
+      check(v >= 0 && v < nv, mesh_name, ": face ", f, " refers to vertex ", v,
+            ", but the mesh has ", nv, " vertices");
+      check(v != mesh.faces((c + 1) % 3, f), mesh_name, ": face ", f, " uses vertex ", v,
+            " twice (degenerate face)");
+    }
+}
+
+template <class S>
+MeshClosedness mesh_closedness(const kinematics::TriangleMesh<S>& mesh,
+                               std::string_view mesh_name) {
+  check_mesh(mesh, mesh_name);
+  struct HalfEdge {
+    int lo, hi, face;
+    bool forward;  // the face traverses lo -> hi
+  };
+  std::vector<HalfEdge> half_edges;
+  half_edges.reserve(3 * static_cast<std::size_t>(mesh.faces.cols()));
+  for (Index f = 0; f < mesh.faces.cols(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = mesh.faces(c, f), b = mesh.faces((c + 1) % 3, f);
+      half_edges.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f), a < b});
+    }
+  std::sort(half_edges.begin(), half_edges.end(), [](const HalfEdge& l, const HalfEdge& r) {
+    return l.lo != r.lo ? l.lo < r.lo : l.hi != r.hi ? l.hi < r.hi : l.face < r.face;
+  });
+  MeshClosedness result;
+  for (std::size_t first = 0; first < half_edges.size();) {
+    std::size_t last = first;
+    while (last < half_edges.size() && half_edges[last].lo == half_edges[first].lo &&
+           half_edges[last].hi == half_edges[first].hi)
+      ++last;
+    ++result.edges;
+    const int uses = static_cast<int>(last - first);
+    const HalfEdge& e = half_edges[first];  // the group's lowest face
+    const char* problem = uses == 1 ? "boundary" : uses > 2 ? "non-manifold" : "";
+    if (uses == 2 && half_edges[first + 1].forward == e.forward) problem = "orientation";
+    if (*problem != '\0' && (result.closed || e.face < result.face)) {
+      result.closed = false;
+      result.vertex_a = e.lo;
+      result.vertex_b = e.hi;
+      result.face = e.face;
+      result.other_face = uses == 2 ? half_edges[first + 1].face : -1;
+      result.uses = uses;
+      result.problem = problem;
+    }
+    first = last;
+  }
+  return result;
+}
+
+template <class S>
+void check_closed_mesh(const kinematics::TriangleMesh<S>& mesh, std::string_view mesh_name) {
+  const MeshClosedness c = mesh_closedness(mesh, mesh_name);
+  check(c.closed, mesh_name, " is not a closed mesh: ", c.describe(),
+        "; a solid needs every edge shared by exactly two faces of opposite orientation (fill it "
+        "as a surface "
+        "instead, or close it)");
+}
+
+template <class S>
+MeshRasterStats add_mesh(OccupancyGrid<S>& grid, const kinematics::TriangleMesh<S>& mesh_O,
+                         const Pose<S>& X_W_O, MeshFill fill, std::string_view mesh_name) {
+  check_mesh(mesh_O, mesh_name);
+  const std::string pose_what = std::string(mesh_name) + ": pose X_W_O";
+  detail::check_pose(X_W_O, pose_what.c_str());
+  if (fill == MeshFill::kSolid) check_closed_mesh(mesh_O, mesh_name);
+  // Vertices in voxel units of the grid frame: u = (X_G_O v - min_G) / h.
+  const GridGeometry<S>& geometry = grid.geometry();
+  const Pose<S> X_G_O = geometry.inverse_pose() * X_W_O;
+  const S inv_h = S(1) / geometry.resolution();
+  Matrix3X<S> U(3, mesh_O.vertices.cols());
+  for (Index v = 0; v < U.cols(); ++v)
+    U.col(v) = (X_G_O * mesh_O.vertices.col(v) - geometry.min_G()) * inv_h;
+  MeshRasterStats stats;
+  detail::mark_surface(grid, U, mesh_O.faces, stats);
+  if (fill == MeshFill::kSolid) detail::fill_interior(grid, U, mesh_O.faces, stats);
+  return stats;
+}
+
+template <class S>
+S winding_number(const Matrix3X<S>& vertices, const Eigen::Matrix<int, 3, Eigen::Dynamic>& faces,
+                 const Vector3<S>& p) {
+  // Van Oosterom & Strackee (1983): tan(omega / 2) of the solid angle a triangle subtends at p.
+  S sum = 0;
+  for (Index f = 0; f < faces.cols(); ++f) {
+    const Vector3<S> a = vertices.col(faces(0, f)) - p, b = vertices.col(faces(1, f)) - p,
+                     c = vertices.col(faces(2, f)) - p;
+    const S la = a.norm(), lb = b.norm(), lc = c.norm();
+    const S num = a.dot(b.cross(c));
+    const S den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    sum += S(2) * std::atan2(num, den);
+  }
+  return sum / (S(4) * std::numbers::pi_v<S>);
+}
+
+template <class S>
+Vector3<S> closest_point_on_triangle(const Vector3<S>& p, const Vector3<S>& a, const Vector3<S>& b,
+                                     const Vector3<S>& c) {
+  // Classify p by the triangle's Voronoi regions: three vertices, three edges, the face.
+  const Vector3<S> ab = b - a, ac = c - a, ap = p - a;
+  if (ab.cross(ac).squaredNorm() <= S(0)) {
+    // Degenerate (collinear or coincident vertices): the nearest of the three segments.
+    auto on_segment = [&](const Vector3<S>& s, const Vector3<S>& e) -> Vector3<S> {
+      const Vector3<S> d = e - s;
+      const S l2 = d.squaredNorm();
+      return l2 > S(0) ? Vector3<S>(s + std::clamp((p - s).dot(d) / l2, S(0), S(1)) * d) : s;
+    };
+    Vector3<S> best = on_segment(a, b);
+    for (const Vector3<S>& q : {on_segment(b, c), on_segment(c, a)})
+      if ((p - q).squaredNorm() < (p - best).squaredNorm()) best = q;
+    return best;
+  }
+  const S d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= S(0) && d2 <= S(0)) return a;
+  const Vector3<S> bp = p - b;
+  const S d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= S(0) && d4 <= d3) return b;
+  const S vc = d1 * d4 - d3 * d2;
+  if (vc <= S(0) && d1 >= S(0) && d3 <= S(0)) return a + (d1 / (d1 - d3)) * ab;
+  const Vector3<S> cp = p - c;
+  const S d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= S(0) && d5 <= d6) return c;
+  const S vb = d5 * d2 - d1 * d6;
+  if (vb <= S(0) && d2 >= S(0) && d6 <= S(0)) return a + (d2 / (d2 - d6)) * ac;
+  const S va = d3 * d6 - d5 * d4;
+  if (va <= S(0) && d4 - d3 >= S(0) && d5 - d6 >= S(0))
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const S inv = S(1) / (va + vb + vc);
+  return a + ab * (vb * inv) + ac * (vc * inv);
+}
+
+}  // namespace motiongen::collision
