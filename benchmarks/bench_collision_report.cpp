@@ -120,20 +120,6 @@ void BM_SphereCenters112(benchmark::State& state) {
 }
 BENCHMARK(BM_SphereCenters112);
 
-// Link-group mean centres of the pool (what the self-collision pass computes first).
-const std::vector<Matrix3X<double>>& pool_group_means() {
-  static const std::vector<Matrix3X<double>> pool = [] {
-    std::vector<Matrix3X<double>> out;
-    SelfCollisionResult<double> r;
-    for (const auto& P : pool_centres()) {
-      world().self.evaluate(P, 0.01, r);
-      out.push_back(r.group_mean);
-    }
-    return out;
-  }();
-  return pool;
-}
-
 // Both fields for 112 given centres. kMode 0: exact lower bounds first (the default path), min
 // clearance exact; 1: the same, exact only below 10 cm (activation = d_max); 2: every sphere's
 // exact value; 3: every value and gradient.
@@ -141,14 +127,13 @@ template <int kMode>
 void BM_TwoFields112(benchmark::State& state) {
   const World& w = world();
   const auto& pool = pool_centres();
-  const auto& means = pool_group_means();
   const Index n = w.robot.num_spheres();
   VectorXd dist(n);
   Matrix3X<double> G(3, n);
   CollisionPart<double> env, body;
   env.penetration = body.penetration = VectorXd::Zero(n);
   collision::detail::BoundScratch<double> scratch;
-  scratch.group_bound.resize(Index(w.self.groups().size()));
+  scratch.sphere_bound.resize(n);
   const double volume = w.robot.total_volume();
   const double activation = kMode == 1 ? 0.1 : std::numeric_limits<double>::infinity();
   static const std::vector<std::uint8_t> everyone;
@@ -157,10 +142,9 @@ void BM_TwoFields112(benchmark::State& state) {
   for (auto _ : state) {
     const std::size_t c = k++ % pool.size();
     collision::detail::field_part(w.env, pool[c], w.robot.radii(), 0.01, 0.05, everyone, volume, activation, kMode >= 2,
-                                  kMode == 3 ? &G : nullptr, &w.self.groups(), &means[c], dist, scratch, env);
+                                  kMode == 3 ? &G : nullptr, dist, scratch, env);
     collision::detail::field_part(w.body.field(), pool[c], w.robot.radii(), 0.01, 0.01, w.fields.static_body_spheres,
-                                  volume, activation, kMode >= 2, kMode == 3 ? &G : nullptr, &w.self.groups(),
-                                  &means[c], dist, scratch, body);
+                                  volume, activation, kMode >= 2, kMode == 3 ? &G : nullptr, dist, scratch, body);
     benchmark::DoNotOptimize(env.eta);
     benchmark::DoNotOptimize(body.eta);
     exact += double(env.exact_queries + body.exact_queries);

@@ -401,6 +401,29 @@ TEST(CollisionReport, LowerBoundPathEqualsEvaluatingEverySphere) {
   EXPECT_LT(exact_fast, exact_full);  // the bounds saved work
 }
 
+TEST(CollisionReport, BatchedBlockBoundsAreExactLowerBoundsBothPolicies) {
+  const CentauroWorld w;
+  Rng rng(17);
+  Matrix3X<double> P(3, 4000);
+  const AlignedBox3<double> wide(Vector3d(-1.5, -1.5, -1.2), Vector3d(2.0, 1.5, 1.8));  // beyond both grids
+  for (Index i = 0; i < P.cols(); ++i) P.col(i) = test::random_point(rng, wide);
+  Eigen::VectorXd lb(P.cols());
+  Index outside_env = 0, outside_body = 0;
+  for (const VoxelSdf<double>* f : {&w.env, &w.body.field()}) {
+    f->lower_bounds(P, lb);
+    for (Index i = 0; i < P.cols(); ++i) {
+      const double d = f->distance(P.col(i));
+      ASSERT_NEAR(lb(i), f->lower_bound(P.col(i)), 1e-9);  // outside: two roundings of one distance
+      ASSERT_LE(lb(i), d + 1e-12) << P.col(i).transpose();
+      if (!f->contains(P.col(i))) (f == &w.env ? outside_env : outside_body) += 1;
+    }
+  }
+  EXPECT_GT(outside_env, 100);   // kCollision: kOutsideDistance there (== distance)
+  EXPECT_GT(outside_body, 100);  // kLowerBound: the border bound (<= distance)
+  // The static body's bound outside its grid is positive and grows with the distance to it.
+  EXPECT_GT(w.body.field().lower_bound(Vector3d(1.9, 0, 0)), w.body.field().lower_bound(Vector3d(1.0, 0, 0)));
+}
+
 TEST(CollisionReport, AllocatesNothingAndRejectsBadInput) {
   const CentauroWorld w;
   const auto acm = AllowedCollisionMatrix::adjacent_and_rigid(centauro());

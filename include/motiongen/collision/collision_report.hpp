@@ -16,8 +16,9 @@
 // self-collision each sphere's d_p is its largest overlap with a partner; rho uses the two padded
 // radii and the self margin (so "padding" applies to both spheres of a pair).
 //
-// Speed: with a VoxelSdf the field part first reads each sphere's exact lower bound (one load),
-// then computes the exact trilinear value only for spheres that may penetrate or be the closest;
+// Speed: with a VoxelSdf the field part first reads every sphere's exact lower bound (one load
+// each, in one vectorized pass), then computes the exact trilinear value of the sphere with the
+// smallest bound and of every sphere whose bound is below the margin or the best clearance so far;
 // the results are the same as evaluating every sphere (tested), unless all distances are asked.
 #pragma once
 
@@ -144,27 +145,25 @@ S shell_volume(S r, S depth) {
 }
 
 template <class F, class P>
-concept HasLowerBounds = requires(const F& f, const P& p, typename F::Scalar r) {
-  { f.lower_bound(p) } -> std::convertible_to<typename F::Scalar>;
-  { f.ball_lower_bound(p, r) } -> std::convertible_to<typename F::Scalar>;
+concept HasLowerBounds = requires(const F& f, const P& p, const Matrix3X<typename F::Scalar>& C,
+                                  VectorX<typename F::Scalar>& lb) {
   { f.distance_unchecked(p) } -> std::convertible_to<typename F::Scalar>;
+  f.lower_bounds(C, lb);
 };
 
 // Scratch of the bounded path, sized once per report.
 template <class S>
 struct BoundScratch {
-  VectorX<S> group_bound;
+  VectorX<S> sphere_bound;
 };
 
-// One field's part. `mask` empty = every sphere. With `groups` (and a field that has lower
-// bounds) it tests each link group's ball first, then each sphere's block bound, and computes the
-// exact value only where a sphere may penetrate (bound below the margin) or be the closest below
-// `activation` (bound below the best exact clearance so far); otherwise every sphere exactly.
+// One field's part. `mask` empty = every sphere. With a field that has lower bounds it computes
+// the exact value only where a sphere may penetrate (bound below the margin) or be the closest
+// below `activation` (bound below the best exact clearance so far); otherwise every sphere exactly.
 template <class S, SignedDistanceField F>
 void field_part(const F& field, const Matrix3X<S>& C, const VectorX<S>& radii, S padding, S margin,
                 const std::vector<std::uint8_t>& mask, S total_volume, S activation, bool all, Matrix3X<S>* G,
-                const std::vector<SphereGroup<S>>* groups, const Matrix3X<S>* group_mean, VectorX<S>& dist,
-                BoundScratch<S>& scratch, CollisionPart<S>& part) {
+                VectorX<S>& dist, BoundScratch<S>& scratch, CollisionPart<S>& part) {
   const Index n = C.cols();
   part.margin = margin;
   part.min_clearance = std::numeric_limits<S>::infinity();
@@ -193,48 +192,43 @@ void field_part(const F& field, const Matrix3X<S>& C, const VectorX<S>& radii, S
     }
   };
   if constexpr (HasLowerBounds<F, decltype(C.col(0))>) {
-    if (!all && G == nullptr && groups != nullptr) {
+    if (!all && G == nullptr) {
       // Smallest lower bound of everything skipped: the reported minimum is the smaller of it
       // and the best exact clearance, so it is exact below `activation` and a bound above.
       S skipped = std::numeric_limits<S>::infinity();
       const auto threshold = [&] { return std::max(std::min(part.min_clearance, activation), margin); };
-      // Group balls first; the group with the smallest bound goes first so that the best exact
-      // clearance, and with it the threshold, drops early; the others follow in order.
-      const std::size_t ng = groups->size();
-      std::size_t first = 0;
-      for (std::size_t g = 0; g < ng; ++g) {
-        const auto& grp = (*groups)[g];
-        // A ball test costs about one sphere's block bound: not worth it for one or two spheres.
-        scratch.group_bound(static_cast<Index>(g)) =
-            grp.spheres.size() <= 2
-                ? -std::numeric_limits<S>::infinity()
-                : field.ball_lower_bound(group_mean->col(static_cast<Index>(g)), grp.bound) - grp.max_radius;
-        if (scratch.group_bound(static_cast<Index>(g)) < scratch.group_bound(static_cast<Index>(first))) first = g;
-      }
-      dist.setConstant(std::numeric_limits<S>::quiet_NaN());  // not evaluated
-      for (std::size_t k = 0; k < ng; ++k) {
-        const std::size_t g = k == 0 ? first : (k <= first ? k - 1 : k);
-        const S gb = scratch.group_bound(static_cast<Index>(g));
-        if (!(gb < threshold())) {
-          skipped = std::min(skipped, gb);
-          continue;
+      {
+        // Every sphere's block bound in one vectorized pass; the smallest is evaluated first.
+        if (scratch.sphere_bound.size() != n) scratch.sphere_bound.resize(n);  // first use only
+        field.lower_bounds(C, scratch.sphere_bound);
+        Index first = -1;
+        S best_lb = std::numeric_limits<S>::infinity();
+        for (Index i = 0; i < n; ++i) {
+          const S lb = scratch.sphere_bound(i) - radii(i) - padding;
+          scratch.sphere_bound(i) = use(i) ? lb : std::numeric_limits<S>::infinity();
+          if (scratch.sphere_bound(i) < best_lb) {
+            best_lb = scratch.sphere_bound(i);
+            first = i;
+          }
         }
-        for (Index i : (*groups)[g].spheres) {
-          if (!use(i)) continue;
-          const S lb = field.lower_bound(C.col(i)) - radii(i) - padding;
+        dist.setConstant(std::numeric_limits<S>::quiet_NaN());  // not evaluated
+        if (first >= 0) account(first, field.distance_unchecked(C.col(first)));
+        for (Index i = 0; i < n; ++i) {
+          const S lb = scratch.sphere_bound(i);
+          if (i == first || lb == std::numeric_limits<S>::infinity()) continue;
           if (!(lb < threshold())) {
             skipped = std::min(skipped, lb);
             continue;
           }
           account(i, field.distance_unchecked(C.col(i)));
         }
+        if (skipped < part.min_clearance) {
+          part.min_clearance = skipped;
+          part.min_clearance_exact = false;
+        }
+        part.eta = part.overlap_volume / total_volume;
+        return;
       }
-      if (skipped < part.min_clearance) {
-        part.min_clearance = skipped;
-        part.min_clearance_exact = false;
-      }
-      part.eta = part.overlap_volume / total_volume;
-      return;
     }
   }
   Vector3<S> g;
@@ -288,20 +282,16 @@ void collision_report(const R& robot, const CollisionFields<FE, FS>& fields,
   const bool all = report.all_distances || report.gradients;
   check(!(report.activation_distance < S(0)), "collision_report: report.activation_distance must be >= 0, got ",
         report.activation_distance);
-  // Self first: it computes the link groups' mean centres that the fields' ball tests use.
   self_pairs.evaluate(report.centers, fields.self_margin, report.self_result);
-  const auto& groups = self_pairs.groups();
-  if (report.scratch.group_bound.size() != static_cast<Index>(groups.size()))  // first use only
-    report.scratch.group_bound.resize(static_cast<Index>(groups.size()));
   static const std::vector<std::uint8_t> kEveryone;
   detail::field_part(*fields.environment, report.centers, robot.radii(), fields.padding, fields.environment_margin,
                      kEveryone, volume, report.activation_distance, all,
-                     report.gradients ? &report.gradient_env : nullptr, &groups, &report.self_result.group_mean,
-                     report.distance_env, report.scratch, report.environment);
+                     report.gradients ? &report.gradient_env : nullptr, report.distance_env, report.scratch,
+                     report.environment);
   detail::field_part(*fields.static_body, report.centers, robot.radii(), fields.padding, fields.static_body_margin,
                      fields.static_body_spheres, volume, report.activation_distance, all,
-                     report.gradients ? &report.gradient_static : nullptr, &groups, &report.self_result.group_mean,
-                     report.distance_static, report.scratch, report.static_body);
+                     report.gradients ? &report.gradient_static : nullptr, report.distance_static, report.scratch,
+                     report.static_body);
   auto& self = report.self;
   const auto& sr = report.self_result;
   self.margin = fields.self_margin;

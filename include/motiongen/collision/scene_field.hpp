@@ -81,9 +81,8 @@ class EnvironmentField {
   [[nodiscard]] S lower_bound(const Eigen::MatrixBase<D>& p_W) const {
     return sdf_.lower_bound(p_W);
   }
-  template <class D>
-  [[nodiscard]] S ball_lower_bound(const Eigen::MatrixBase<D>& c_W, S radius) const {
-    return sdf_.ball_lower_bound(c_W, radius);
+  void lower_bounds(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> lb) const {
+    sdf_.lower_bounds(P_W, lb);
   }
   template <class D>
   [[nodiscard]] S distance_unchecked(const Eigen::MatrixBase<D>& p_W, Vector3<S>* grad_W = nullptr) const {

@@ -87,35 +87,35 @@ class VoxelSdf {
     return S(block_min_[static_cast<std::size_t>(b[0] + block_dims_(0) * (b[1] + block_dims_(1) * b[2]))]);
   }
 
-  /// A value <= distance(p) for every point p of the ball (c_W, radius): the minimum over the
-  /// blocks of the first pyramid level whose blocks are at least the ball's diameter wide (so the
-  /// ball meets at most 2 x 2 x 2 of them), read from that level's dilated table in one load.
-  /// Outside the region: kOutsideDistance (OutsidePolicy::kCollision) or the border bound
-  /// (kLowerBound).
-  template <class D>
-  [[nodiscard]] S ball_lower_bound(const Eigen::MatrixBase<D>& c_W, S radius) const {
-    const Vector3<S> u = to_grid(c_W);
-    const S r = radius * inv_h_;
-    // Level l has blocks of kBlock * 2^l base samples; pick the first at least 2 r + 1 wide.
-    std::size_t level = 0;
-    while (level + 1 < pyramid_.size() && S(kBlock << level) < S(2) * r + S(1)) ++level;
-    const Index side = kBlock << level;
-    const GridDims& dims = pyramid_dims_[level];
-    Index lo[3];
-    bool clipped = false;
-    for (int a = 0; a < 3; ++a) {
-      const S u_lo = u(a) - r, u_hi = u(a) + r;
-      if (!(u_lo >= S(-0.5) && u_hi <= hi_(a))) clipped = true;
-      if (!(u_hi >= S(-0.5) && u_lo <= hi_(a)))  // the whole ball is outside
-        return policy_ == OutsidePolicy::kLowerBound ? border_min_ : kOutsideDistance<S>;
-      // Base samples of the ball's points: floor(u) clamped to [0, n - 2].
-      lo[a] = std::clamp<Index>(static_cast<Index>(std::max(u_lo, S(0))), 0, last_(a)) / side;
+  /// lower_bound() of every column of P_W (3 x N) into lb (N entries), in one tight loop (the
+  /// block table is small enough for the cache). Outside the region: kOutsideDistance, or the
+  /// border bound under OutsidePolicy::kLowerBound. Unchecked points (finite), checked sizes.
+  void lower_bounds(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> lb) const {
+    check_size(lb.size(), P_W.cols(), kName, "::lower_bounds: output lb");
+    const Index n = P_W.cols();
+    const S* p = P_W.data();
+    const S h = geometry_.resolution();
+    const bool bound_outside = policy_ == OutsidePolicy::kLowerBound;
+    for (Index i = 0; i < n; ++i) {
+      const S x = p[3 * i], y = p[3 * i + 1], z = p[3 * i + 2];
+      S u[3];
+      for (int a = 0; a < 3; ++a)
+        u[a] = axis_aligned_ ? (a == 0 ? x : a == 1 ? y : z) * inv_h_ + b_(a)
+                             : A_(a, 0) * x + A_(a, 1) * y + A_(a, 2) * z + b_(a);
+      bool inside = true;
+      S excess2 = S(0);
+      Index b[3];
+      for (int a = 0; a < 3; ++a) {
+        const S c = std::min(std::max(u[a], S(-0.5)), hi_(a));
+        inside = inside && c == u[a];
+        excess2 += (u[a] - c) * (u[a] - c);
+        // floor(u) clamped to [0, n - 2]: c >= -1/2, so truncating max(c, 0) is the floor.
+        b[a] = std::min<Index>(static_cast<Index>(std::max(c, S(0))), last_(a)) / kBlock;
+      }
+      const S v = S(block_min_[static_cast<std::size_t>(b[0] + block_dims_(0) * (b[1] + block_dims_(1) * b[2]))]);
+      // Outside: the border bound (distance to the region in voxels, times h) or "collision".
+      lb(i) = inside ? v : bound_outside ? std::sqrt(excess2) * h + border_min_ : kOutsideDistance<S>;
     }
-    if (clipped && policy_ == OutsidePolicy::kCollision) return kOutsideDistance<S>;
-    // The ball spans blocks lo..lo+1 at most on each axis (side >= 2 r + 1): one load of the
-    // dilated table, which holds the minimum over those 2 x 2 x 2 blocks.
-    const float m = dilated_[level][static_cast<std::size_t>(lo[0] + dims(0) * (lo[1] + dims(1) * lo[2]))];
-    return clipped ? std::min(S(m), border_min_) : S(m);
   }
 
   [[nodiscard]] const GridGeometry<S>& geometry() const { return geometry_; }
@@ -235,44 +235,6 @@ class VoxelSdf {
             }
           block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))] = m;
         }
-    // Pyramid: level 0 is the block table, level l + 1 the minimum of 2 x 2 x 2 blocks of level
-    // l, up to blocks of 64 base samples (64 cm at 1 cm).
-    pyramid_.clear();
-    pyramid_dims_.clear();
-    pyramid_.push_back(block_min_);
-    pyramid_dims_.push_back(block_dims_);
-    while ((kBlock << (pyramid_.size() - 1)) < 64) {
-      const GridDims& d0 = pyramid_dims_.back();
-      const GridDims d1 = (d0 + 1) / 2;
-      std::vector<float> next(static_cast<std::size_t>(d1.prod()), std::numeric_limits<float>::infinity());
-      const std::vector<float>& prev = pyramid_.back();
-      for (Index z = 0; z < d0(2); ++z)
-        for (Index y = 0; y < d0(1); ++y)
-          for (Index x = 0; x < d0(0); ++x) {
-            float& c = next[static_cast<std::size_t>(x / 2 + d1(0) * (y / 2 + d1(1) * (z / 2)))];
-            c = std::min(c, prev[static_cast<std::size_t>(x + d0(0) * (y + d0(1) * z))]);
-          }
-      pyramid_.push_back(std::move(next));
-      pyramid_dims_.push_back(d1);
-    }
-    // Dilated copies: entry b = min over blocks b + {0, 1}^3 (clipped to the table).
-    dilated_.clear();
-    for (std::size_t l = 0; l < pyramid_.size(); ++l) {
-      const GridDims& d = pyramid_dims_[l];
-      const std::vector<float>& t = pyramid_[l];
-      std::vector<float> out(t.size());
-      for (Index z = 0; z < d(2); ++z)
-        for (Index y = 0; y < d(1); ++y)
-          for (Index x = 0; x < d(0); ++x) {
-            float m = std::numeric_limits<float>::infinity();
-            for (Index dz = 0; dz < 2 && z + dz < d(2); ++dz)
-              for (Index dy = 0; dy < 2 && y + dy < d(1); ++dy)
-                for (Index dx = 0; dx < 2 && x + dx < d(0); ++dx)
-                  m = std::min(m, t[static_cast<std::size_t>(x + dx + d(0) * (y + dy + d(1) * (z + dz)))]);
-            out[static_cast<std::size_t>(x + d(0) * (y + d(1) * z))] = m;
-          }
-      dilated_.push_back(std::move(out));
-    }
   }
 
   template <class D>
@@ -315,9 +277,6 @@ class VoxelSdf {
   S border_min_ = S(0);
   std::vector<float> block_min_;
   GridDims block_dims_ = GridDims::Zero();
-  std::vector<std::vector<float>> pyramid_;  // block minima at block sides kBlock * 2^l
-  std::vector<std::vector<float>> dilated_;  // per level: minima over 2 x 2 x 2 blocks
-  std::vector<GridDims> pyramid_dims_;
   Vector3<S> hi_ = Vector3<S>::Zero();           // n - 1/2 per axis: the region's top in u
   Eigen::Array<Index, 3, 1> last_ = GridDims::Zero();  // n - 2: the last base sample
   Vector3<S> c000_G_;
