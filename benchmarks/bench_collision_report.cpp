@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <vector>
 
@@ -156,6 +157,39 @@ void BM_TwoFields112(benchmark::State& state) {
   state.counters["within_margin_per_config"] = near / double(state.iterations());
 }
 void BM_TwoFields112_Bounded(benchmark::State& s) { BM_TwoFields112<0>(s); }
+
+// The default path with the environment field's lower-bound blocks of 4 (the default), 8 and 16
+// voxels: table size against bound tightness.
+void BM_TwoFields112_BlockSize(benchmark::State& state) {
+  static std::map<Index, VoxelSdf<double>> fields;
+  const Index block = state.range(0);
+  if (!fields.count(block)) fields.emplace(block, VoxelSdf<double>(rasterize_scene(shelf()), block));
+  const VoxelSdf<double>& env = fields.at(block);
+  const World& w = world();
+  const auto& pool = pool_centres();
+  const Index n = w.robot.num_spheres();
+  VectorXd dist(n);
+  CollisionPart<double> e, b;
+  e.penetration = b.penetration = VectorXd::Zero(n);
+  collision::detail::BoundScratch<double> scratch;
+  scratch.sphere_bound.resize(n);
+  static const std::vector<std::uint8_t> everyone;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::size_t k = 0;
+  double exact = 0;
+  for (auto _ : state) {
+    const std::size_t c = k++ % pool.size();
+    collision::detail::field_part(env, pool[c], w.robot.radii(), 0.01, 0.05, everyone, w.robot.total_volume(), inf,
+                                  false, static_cast<Matrix3X<double>*>(nullptr), dist, scratch, e);
+    collision::detail::field_part(w.body.field(), pool[c], w.robot.radii(), 0.01, 0.01, w.fields.static_body_spheres,
+                                  w.robot.total_volume(), inf, false, static_cast<Matrix3X<double>*>(nullptr), dist,
+                                  scratch, b);
+    benchmark::DoNotOptimize(e.eta);
+    exact += double(e.exact_queries + b.exact_queries);
+  }
+  state.counters["exact_per_config"] = exact / double(state.iterations());
+}
+BENCHMARK(BM_TwoFields112_BlockSize)->Arg(4)->Arg(8)->Arg(16);
 void BM_TwoFields112_BoundedActivation10cm(benchmark::State& s) { BM_TwoFields112<1>(s); }
 void BM_TwoFields112_EverySphere(benchmark::State& s) { BM_TwoFields112<2>(s); }
 void BM_TwoFields112_Gradients(benchmark::State& s) { BM_TwoFields112<3>(s); }

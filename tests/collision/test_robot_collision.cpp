@@ -424,6 +424,31 @@ TEST(CollisionReport, BatchedBlockBoundsAreExactLowerBoundsBothPolicies) {
   EXPECT_GT(w.body.field().lower_bound(Vector3d(1.9, 0, 0)), w.body.field().lower_bound(Vector3d(1.0, 0, 0)));
 }
 
+TEST(CollisionReport, EveryBlockSizeBoundsTheFieldAndBadSizesAreRejected) {
+  GridSpec<double> spec;
+  spec.min_G = Vector3d(-0.5, -0.5, -0.5);
+  spec.max_G = Vector3d(0.5, 0.5, 0.5);
+  spec.resolution = 0.02;
+  OccupancyGrid<double> grid(spec);
+  grid.add(Box<double>(Pose<double>{Matrix3<double>::Identity(), Vector3d(0.1, 0, 0)}, Vector3d(0.2, 0.3, 0.05)));
+  Rng rng(19);
+  Matrix3X<double> P(3, 2000);
+  for (Index i = 0; i < P.cols(); ++i) P.col(i) = test::random_point(rng, AlignedBox3<double>(spec.min_G, spec.max_G));
+  Eigen::VectorXd lb(P.cols());
+  double previous_mean = -1e9;
+  for (Index block : {2, 4, 8, 16, 64}) {
+    const VoxelSdf<double> f(grid, block);
+    EXPECT_EQ(f.block_size(), block);
+    f.lower_bounds(P, lb);
+    for (Index i = 0; i < P.cols(); ++i) ASSERT_LE(lb(i), f.distance(P.col(i)) + 1e-12) << "block " << block;
+    // Bigger blocks give looser (smaller) bounds on average.
+    EXPECT_LE(lb.mean(), previous_mean == -1e9 ? 1e9 : previous_mean + 1e-12);
+    previous_mean = lb.mean();
+  }
+  for (Index bad : {0, 1, 3, 12, 128})
+    EXPECT_NE(thrown_message([&] { VoxelSdf<double>(grid, bad); }).find("block_size"), std::string::npos) << bad;
+}
+
 TEST(CollisionReport, AllocatesNothingAndRejectsBadInput) {
   const CentauroWorld w;
   const auto acm = AllowedCollisionMatrix::adjacent_and_rigid(centauro());

@@ -13,11 +13,13 @@
 // queries count such points in SdfQueryStats::outside_count, and validity checks treat them as
 // in collision.
 //
-// Lower bounds: the field also keeps, per block of kBlock^3 voxels, the minimum of the samples
-// that any point in the block interpolates from. A trilinear value is a convex combination of
-// its 8 samples, so lower_bound(p) <= distance(p) exactly, from one load of a table small enough
-// for the cache (6 M voxels at kBlock = 4 give 94 k floats). The collision report uses it to skip
-// the exact query for spheres that cannot be the closest or penetrate.
+// Lower bounds: the field also keeps, per block of B^3 voxels (B = block_size(), a power of two,
+// 4 by default), the minimum of the samples that any point in the block interpolates from. A
+// trilinear value is a convex combination of its 8 samples, so lower_bound(p) <= distance(p)
+// exactly, from one load of a table 1/B^3 the size of the field (8 M voxels at B = 4: 125 k
+// floats). The collision report uses it to skip the exact query for spheres that cannot be the
+// closest or penetrate. Larger blocks: a smaller table, looser bounds, more exact queries
+// (bench_collision_report, BM_TwoFields112_BlockSize: 4 was fastest on the shelf scene).
 //
 // Values are stored as float (4 bytes a voxel; 6 M voxels for a 2 x 2 x 1.5 m scene at 1 cm take
 // 24 MB); float holds them to < 0.2 um over a few metres. Queries compute in S.
@@ -46,9 +48,14 @@ class VoxelSdf {
   using Scalar = S;
   static constexpr const char* kName = "VoxelSdf";
 
-  /// Builds the field of `grid`'s occupancy: two exact EDTs, O(voxels).
-  explicit VoxelSdf(const OccupancyGrid<S>& grid)
+  /// Builds the field of `grid`'s occupancy: two exact EDTs, O(voxels). `block_size` (a power of
+  /// two, 2 to 64) sets the lower-bound blocks.
+  explicit VoxelSdf(const OccupancyGrid<S>& grid, Index block_size = 4)
       : geometry_(grid.geometry()), values_(signed_distance_transform(grid.occupancy(), geometry_.dims())) {
+    check(block_size >= 2 && block_size <= 64 && (block_size & (block_size - 1)) == 0,
+          "VoxelSdf: block_size must be a power of two in [2, 64], got ", block_size);
+    block_ = block_size;
+    while ((Index(1) << block_shift_) < block_) ++block_shift_;
     const float h = static_cast<float>(geometry_.resolution());
     for (auto& v : values_) v *= h;  // voxel units -> metres
     c000_G_ = geometry_.centre_G(0, 0, 0);
@@ -69,7 +76,7 @@ class VoxelSdf {
   void set_outside_policy(OutsidePolicy policy) { policy_ = policy; }
 
   /// Side of the lower-bound blocks, in voxels.
-  static constexpr Index kBlock = 4;
+  [[nodiscard]] Index block_size() const { return block_; }
 
   /// A value <= distance(p_W) (exact lower bound of the interpolated field), from the block
   /// minima; kOutsideDistance outside the region, like distance(). Unchecked point: finite.
@@ -82,7 +89,7 @@ class VoxelSdf {
         return policy_ == OutsidePolicy::kLowerBound ? outside_bound(p_W, nullptr) : kOutsideDistance<S>;
       // u in [-1/2, n - 1/2]: the base sample is floor(u) clamped to [0, n - 2].
       const Index i0 = std::clamp<Index>(static_cast<Index>(u(a)), 0, last_(a));
-      b[a] = i0 / kBlock;
+      b[a] = i0 >> block_shift_;
     }
     return S(block_min_[static_cast<std::size_t>(b[0] + block_dims_(0) * (b[1] + block_dims_(1) * b[2]))]);
   }
@@ -94,27 +101,27 @@ class VoxelSdf {
     check_size(lb.size(), P_W.cols(), kName, "::lower_bounds: output lb");
     const Index n = P_W.cols();
     const S* p = P_W.data();
-    const S h = geometry_.resolution();
+    S* out = lb.data();
+    // Locals, not members: the stores to `out` (doubles) could alias the double members, which
+    // would make the compiler reload them on every iteration.
+    const Matrix3<S> A = A_;
+    const Vector3<S> b0 = b_, hi = hi_;
+    const Index l0 = last_(0), l1 = last_(1), l2 = last_(2), shift = block_shift_;
+    const Index bx = block_dims_(0), bxy = block_dims_(0) * block_dims_(1);
+    const float* table = block_min_.data();
+    const S h = geometry_.resolution(), border = border_min_;
     const bool bound_outside = policy_ == OutsidePolicy::kLowerBound;
     for (Index i = 0; i < n; ++i) {
-      const S x = p[3 * i], y = p[3 * i + 1], z = p[3 * i + 2];
-      S u[3];
-      for (int a = 0; a < 3; ++a)
-        u[a] = axis_aligned_ ? (a == 0 ? x : a == 1 ? y : z) * inv_h_ + b_(a)
-                             : A_(a, 0) * x + A_(a, 1) * y + A_(a, 2) * z + b_(a);
-      bool inside = true;
-      S excess2 = S(0);
-      Index b[3];
-      for (int a = 0; a < 3; ++a) {
-        const S c = std::min(std::max(u[a], S(-0.5)), hi_(a));
-        inside = inside && c == u[a];
-        excess2 += (u[a] - c) * (u[a] - c);
-        // floor(u) clamped to [0, n - 2]: c >= -1/2, so truncating max(c, 0) is the floor.
-        b[a] = std::min<Index>(static_cast<Index>(std::max(c, S(0))), last_(a)) / kBlock;
-      }
-      const S v = S(block_min_[static_cast<std::size_t>(b[0] + block_dims_(0) * (b[1] + block_dims_(1) * b[2]))]);
+      const Vector3<S> u = A * Eigen::Map<const Vector3<S>>(p + 3 * i) + b0;
+      const Vector3<S> c = u.cwiseMax(S(-0.5)).cwiseMin(hi);
+      const bool inside = c == u;
+      // floor(u) clamped to [0, n - 2]: c >= -1/2, so truncating max(c, 0) is the floor.
+      const Index k0 = std::min<Index>(static_cast<Index>(std::max(c(0), S(0))), l0) >> shift;
+      const Index k1 = std::min<Index>(static_cast<Index>(std::max(c(1), S(0))), l1) >> shift;
+      const Index k2 = std::min<Index>(static_cast<Index>(std::max(c(2), S(0))), l2) >> shift;
+      const S v = S(table[k0 + bx * k1 + bxy * k2]);
       // Outside: the border bound (distance to the region in voxels, times h) or "collision".
-      lb(i) = inside ? v : bound_outside ? std::sqrt(excess2) * h + border_min_ : kOutsideDistance<S>;
+      out[i] = inside ? v : bound_outside ? (u - c).norm() * h + border : kOutsideDistance<S>;
     }
   }
 
@@ -216,22 +223,23 @@ class VoxelSdf {
     return c0 + fz * (c1 - c0);
   }
 
-  // Block (bx, by, bz) covers base samples i0 in [kBlock b, kBlock b + kBlock - 1] per axis;
-  // their stencils read samples up to kBlock b + kBlock, clipped to the grid.
+  // Block (bx, by, bz) covers base samples i0 in [B b, B b + B - 1] per axis; their stencils
+  // read samples up to B b + B, clipped to the grid.
   void build_block_minima() {
     const GridDims& n = geometry_.dims();
-    for (int a = 0; a < 3; ++a) block_dims_(a) = (n(a) - 2) / kBlock + 1;  // base samples 0..n-2
+    const Index B = block_;
+    for (int a = 0; a < 3; ++a) block_dims_(a) = (n(a) - 2) / B + 1;  // base samples 0..n-2
     block_min_.assign(static_cast<std::size_t>(block_dims_.prod()), 0.0f);
     for (Index bz = 0; bz < block_dims_(2); ++bz)
       for (Index by = 0; by < block_dims_(1); ++by)
         for (Index bx = 0; bx < block_dims_(0); ++bx) {
           float m = std::numeric_limits<float>::infinity();
-          const Index z1 = std::min(n(2) - 1, kBlock * bz + kBlock), y1 = std::min(n(1) - 1, kBlock * by + kBlock);
-          const Index x1 = std::min(n(0) - 1, kBlock * bx + kBlock);
-          for (Index k = kBlock * bz; k <= z1; ++k)
-            for (Index j = kBlock * by; j <= y1; ++j) {
+          const Index z1 = std::min(n(2) - 1, B * bz + B), y1 = std::min(n(1) - 1, B * by + B);
+          const Index x1 = std::min(n(0) - 1, B * bx + B);
+          for (Index k = B * bz; k <= z1; ++k)
+            for (Index j = B * by; j <= y1; ++j) {
               const float* row = values_.data() + geometry_.index(0, j, k);
-              for (Index i = kBlock * bx; i <= x1; ++i) m = std::min(m, row[i]);
+              for (Index i = B * bx; i <= x1; ++i) m = std::min(m, row[i]);
             }
           block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))] = m;
         }
@@ -277,6 +285,7 @@ class VoxelSdf {
   S border_min_ = S(0);
   std::vector<float> block_min_;
   GridDims block_dims_ = GridDims::Zero();
+  Index block_ = 4, block_shift_ = 0;
   Vector3<S> hi_ = Vector3<S>::Zero();           // n - 1/2 per axis: the region's top in u
   Eigen::Array<Index, 3, 1> last_ = GridDims::Zero();  // n - 2: the last base sample
   Vector3<S> c000_G_;
