@@ -42,33 +42,25 @@ target_link_libraries(motiongen INTERFACE Eigen3::Eigen)
 set(MOTIONGEN_EXPORTED_TARGETS motiongen)
 set(MOTIONGEN_AVAILABLE_COMPONENTS "")
 
+# motiongen_component(NAME DEPENDENCIES...): the INTERFACE target motiongen::NAME linking
+# motiongen and the dependencies, exported in its own set (MotiongenInstall.cmake).
+macro(motiongen_component NAME)
+  add_library(motiongen_${NAME} INTERFACE)
+  add_library(motiongen::${NAME} ALIAS motiongen_${NAME})
+  set_target_properties(motiongen_${NAME} PROPERTIES EXPORT_NAME ${NAME})
+  target_link_libraries(motiongen_${NAME} INTERFACE motiongen ${ARGN})
+  list(APPEND MOTIONGEN_EXPORTED_TARGETS motiongen_${NAME})
+  list(APPEND MOTIONGEN_AVAILABLE_COMPONENTS ${NAME})
+endmacro()
+
 if(MOTIONGEN_HAVE_URDF)
-  add_library(motiongen_urdf INTERFACE)
-  add_library(motiongen::urdf ALIAS motiongen_urdf)
-  set_target_properties(motiongen_urdf PROPERTIES EXPORT_NAME urdf)
-  target_link_libraries(motiongen_urdf INTERFACE motiongen urdfdom::urdfdom_model)
-  list(APPEND MOTIONGEN_EXPORTED_TARGETS motiongen_urdf)
-  list(APPEND MOTIONGEN_AVAILABLE_COMPONENTS urdf)
+  motiongen_component(urdf urdfdom::urdfdom_model)  # kinematics/urdf.hpp
 endif()
-
 if(MOTIONGEN_HAVE_FCL)
-  # collision/fcl.hpp: exact checks with FCL 0.7 and libccd 2.1.
-  add_library(motiongen_fcl INTERFACE)
-  add_library(motiongen::fcl ALIAS motiongen_fcl)
-  set_target_properties(motiongen_fcl PROPERTIES EXPORT_NAME fcl)
-  target_link_libraries(motiongen_fcl INTERFACE motiongen fcl ccd)
-  list(APPEND MOTIONGEN_EXPORTED_TARGETS motiongen_fcl)
-  list(APPEND MOTIONGEN_AVAILABLE_COMPONENTS fcl)
+  motiongen_component(fcl fcl ccd)  # collision/fcl.hpp: exact checks with FCL 0.7 and libccd 2.1
 endif()
-
 if(MOTIONGEN_HAVE_SCENE)
-  # collision/scene_file.hpp: JSON scene files.
-  add_library(motiongen_scene INTERFACE)
-  add_library(motiongen::scene ALIAS motiongen_scene)
-  set_target_properties(motiongen_scene PROPERTIES EXPORT_NAME scene)
-  target_link_libraries(motiongen_scene INTERFACE motiongen nlohmann_json::nlohmann_json)
-  list(APPEND MOTIONGEN_EXPORTED_TARGETS motiongen_scene)
-  list(APPEND MOTIONGEN_AVAILABLE_COMPONENTS scene)
+  motiongen_component(scene nlohmann_json::nlohmann_json)  # collision/scene_file.hpp: JSON scene files
 endif()
 
 # ---- Options for project targets only (tests, examples, benchmarks) ---------------------------

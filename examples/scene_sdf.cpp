@@ -52,7 +52,7 @@ std::string colour(double d, double range) {
 // `step` metres over the field's region, with the spheres the plane cuts drawn as circles.
 void write_slice(const std::filesystem::path& path, const VoxelSdf<double>& field, int normal, double offset,
                  double step, const Matrix3X<double>& centres, const VectorXd& radii, const std::string& title) {
-  const int ax = normal == 2 ? 0 : 0, ay = normal == 2 ? 1 : 2;  // z-slice: x-y; y-slice: x-z
+  const int ax = 0, ay = normal == 2 ? 1 : 2;  // z-slice: x-y; y-slice: x-z
   const auto box = field.bounds();
   const double x0 = box.min()(ax), x1 = box.max()(ax), y0 = box.min()(ay), y1 = box.max()(ay);
   const double px = 400.0 / std::max(x1 - x0, y1 - y0);  // pixels per metre

@@ -138,10 +138,9 @@ namespace detail {
 
 template <class S>
 S shell_volume(S r, S depth) {
-  constexpr S k = S(4.0 / 3.0 * 3.14159265358979323846);
   const S d = std::clamp(depth, S(0), r);
   const S inner = r - d;
-  return k * (r * r * r - inner * inner * inner);
+  return kBallVolumeFactor<S> * (r * r * r - inner * inner * inner);
 }
 
 template <class F, class P>
@@ -193,42 +192,41 @@ void field_part(const F& field, const Matrix3X<S>& C, const VectorX<S>& radii, S
   };
   if constexpr (HasLowerBounds<F, decltype(C.col(0))>) {
     if (!all && G == nullptr) {
-      // Smallest lower bound of everything skipped: the reported minimum is the smaller of it
+      // Every sphere's block bound in one pass; the smallest is evaluated first, so that the
+      // threshold (margin, or the best exact clearance below `activation`) drops early. The
+      // smallest bound of everything skipped is kept: the reported minimum is the smaller of it
       // and the best exact clearance, so it is exact below `activation` and a bound above.
-      S skipped = std::numeric_limits<S>::infinity();
-      const auto threshold = [&] { return std::max(std::min(part.min_clearance, activation), margin); };
-      {
-        // Every sphere's block bound in one vectorized pass; the smallest is evaluated first.
-        if (scratch.sphere_bound.size() != n) scratch.sphere_bound.resize(n);  // first use only
-        field.lower_bounds(C, scratch.sphere_bound);
-        Index first = -1;
-        S best_lb = std::numeric_limits<S>::infinity();
-        for (Index i = 0; i < n; ++i) {
-          const S lb = scratch.sphere_bound(i) - radii(i) - padding;
-          scratch.sphere_bound(i) = use(i) ? lb : std::numeric_limits<S>::infinity();
-          if (scratch.sphere_bound(i) < best_lb) {
-            best_lb = scratch.sphere_bound(i);
-            first = i;
-          }
+      if (scratch.sphere_bound.size() != n) scratch.sphere_bound.resize(n);  // first use only
+      field.lower_bounds(C, scratch.sphere_bound);
+      Index first = -1;
+      S best_lb = std::numeric_limits<S>::infinity();
+      for (Index i = 0; i < n; ++i) {
+        const S lb = use(i) ? scratch.sphere_bound(i) - radii(i) - padding : std::numeric_limits<S>::infinity();
+        scratch.sphere_bound(i) = lb;
+        if (lb < best_lb) {
+          best_lb = lb;
+          first = i;
         }
-        dist.setConstant(std::numeric_limits<S>::quiet_NaN());  // not evaluated
-        if (first >= 0) account(first, field.distance_unchecked(C.col(first)));
-        for (Index i = 0; i < n; ++i) {
-          const S lb = scratch.sphere_bound(i);
-          if (i == first || lb == std::numeric_limits<S>::infinity()) continue;
-          if (!(lb < threshold())) {
-            skipped = std::min(skipped, lb);
-            continue;
-          }
-          account(i, field.distance_unchecked(C.col(i)));
-        }
-        if (skipped < part.min_clearance) {
-          part.min_clearance = skipped;
-          part.min_clearance_exact = false;
-        }
-        part.eta = part.overlap_volume / total_volume;
-        return;
       }
+      dist.setConstant(std::numeric_limits<S>::quiet_NaN());  // not evaluated
+      if (first >= 0) account(first, field.distance_unchecked(C.col(first)));
+      const auto threshold = [&] { return std::max(std::min(part.min_clearance, activation), margin); };
+      S skipped = std::numeric_limits<S>::infinity();
+      for (Index i = 0; i < n; ++i) {
+        const S lb = scratch.sphere_bound(i);
+        if (i == first || lb == std::numeric_limits<S>::infinity()) continue;
+        if (!(lb < threshold())) {
+          skipped = std::min(skipped, lb);
+          continue;
+        }
+        account(i, field.distance_unchecked(C.col(i)));
+      }
+      if (skipped < part.min_clearance) {
+        part.min_clearance = skipped;
+        part.min_clearance_exact = false;
+      }
+      part.eta = part.overlap_volume / total_volume;
+      return;
     }
   }
   Vector3<S> g;
@@ -278,7 +276,7 @@ void collision_report(const R& robot, const CollisionFields<FE, FS>& fields,
     report.gradient_static.resize(3, robot.num_spheres());
   }
   sphere_centers(robot, report.data, q, report.centers);
-  const S volume = S(4.0 / 3.0 * 3.14159265358979323846) * robot.radii().array().cube().sum();
+  const S volume = spheres_volume<S>(robot.radii());
   const bool all = report.all_distances || report.gradients;
   check(!(report.activation_distance < S(0)), "collision_report: report.activation_distance must be >= 0, got ",
         report.activation_distance);

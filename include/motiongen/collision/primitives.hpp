@@ -35,21 +35,13 @@ class PosedPrimitive {
   }
 
   SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d) const {
-    detail::check_batch<S>(P_W, d.size(), Derived::kName);
-    for (Index i = 0; i < P_W.cols(); ++i) d(i) = eval(P_W.col(i), nullptr);
-    return {};
+    return detail::batch_distances<S>(P_W, d, Derived::kName, [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
   }
 
   SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
                           Eigen::Ref<Matrix3X<S>> G_W) const {
-    detail::check_batch<S>(P_W, d.size(), Derived::kName);
-    check_size(G_W.cols(), P_W.cols(), Derived::kName, "::distances: gradients G_W (columns)");
-    Vector3<S> g;
-    for (Index i = 0; i < P_W.cols(); ++i) {
-      d(i) = eval(P_W.col(i), &g);
-      G_W.col(i) = g;
-    }
-    return {};
+    return detail::batch_distances<S>(P_W, d, G_W, Derived::kName,
+                                      [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
   }
 
   [[nodiscard]] AlignedBox3<S> bounds() const {
@@ -240,21 +232,13 @@ class PrimitiveUnion {
   }
 
   SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d) const {
-    detail::check_batch<S>(P_W, d.size(), kName);
-    for (Index i = 0; i < P_W.cols(); ++i) d(i) = eval(P_W.col(i), nullptr);
-    return {};
+    return detail::batch_distances<S>(P_W, d, kName, [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
   }
 
   SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
                           Eigen::Ref<Matrix3X<S>> G_W) const {
-    detail::check_batch<S>(P_W, d.size(), kName);
-    check_size(G_W.cols(), P_W.cols(), kName, "::distances: gradients G_W (columns)");
-    Vector3<S> g;
-    for (Index i = 0; i < P_W.cols(); ++i) {
-      d(i) = eval(P_W.col(i), &g);
-      G_W.col(i) = g;
-    }
-    return {};
+    return detail::batch_distances<S>(P_W, d, G_W, kName,
+                                      [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
   }
 
   [[nodiscard]] AlignedBox3<S> bounds() const { return bounds_; }

@@ -81,6 +81,29 @@ void check_batch(const Eigen::Ref<const Matrix3X<S>>& P_W, Index d_size, const c
   if (!P_W.allFinite()) check_finite(P_W, field, "::distances: query points P_W");
 }
 
+/// The batched queries of a field that has no "outside" (analytic fields), from its unchecked
+/// eval(p_W, grad_W): checks the sizes and points once, then evaluates every column.
+template <class S, class Eval>
+SdfQueryStats batch_distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d, const char* field,
+                              const Eval& eval) {
+  check_batch<S>(P_W, d.size(), field);
+  for (Index i = 0; i < P_W.cols(); ++i) d(i) = eval(P_W.col(i), nullptr);
+  return {};
+}
+
+template <class S, class Eval>
+SdfQueryStats batch_distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
+                              Eigen::Ref<Matrix3X<S>> G_W, const char* field, const Eval& eval) {
+  check_batch<S>(P_W, d.size(), field);
+  check_size(G_W.cols(), P_W.cols(), field, "::distances: gradients G_W (columns)");
+  Vector3<S> g;
+  for (Index i = 0; i < P_W.cols(); ++i) {
+    d(i) = eval(P_W.col(i), &g);
+    G_W.col(i) = g;
+  }
+  return {};
+}
+
 /// World-frame AABB of a box given in frame X by its centre and half extents there.
 template <class S>
 AlignedBox3<S> transformed_box(const Pose<S>& X, const Vector3<S>& centre, const Vector3<S>& half) {

@@ -106,8 +106,8 @@ class AllowedCollisionMatrix {
   std::vector<char> allowed_;
 };
 
-/// The spheres of one link, with a ball about their mean centre that contains them (padded).
-/// The collision report tests a field once per group with it before testing the spheres.
+/// The spheres of one link (or a cluster of a link's spheres), with a ball about their mean
+/// centre that contains them (padded): one test of two balls clears a whole group pair.
 template <class S = double>
 struct SphereGroup {
   int link = 0;
@@ -128,7 +128,7 @@ struct SelfCollisionResult {
   Index link_pairs_tested = 0;    // group (link or cluster) pairs whose bounding balls passed
   Index sphere_pairs_tested = 0;  // sphere pairs whose distance was computed
   Index colliding_pairs = 0;      // pairs with clearance < 0 (padded spheres overlap)
-  Matrix3X<S> group_mean;         // each group's mean centre (the report's field tests reuse it)
+  Matrix3X<S> group_mean;         // scratch: each group's mean centre (kept for reuse)
 };
 
 /// The sphere pairs of a robot that self-collision tests, grouped by link pair, with the link

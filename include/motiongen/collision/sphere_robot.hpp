@@ -51,6 +51,16 @@ concept PlanningRobot = requires(const R& robot, typename R::Data& data,
   sphere_centers(robot, data, Q, P);
 };
 
+/// 4/3 pi: the volume of a ball is kBallVolumeFactor r^3.
+template <class S>
+inline constexpr S kBallVolumeFactor = S(4.0 / 3.0 * 3.14159265358979323846);
+
+/// Sum of the volumes of balls with these radii (overlaps counted twice): eq. 4.6's denominator.
+template <class S>
+S spheres_volume(const VectorX<S>& radii) {
+  return kBallVolumeFactor<S> * radii.array().cube().sum();
+}
+
 /// Number of checks a straight joint-space segment q_a -> q_b needs so that no sphere centre
 /// moves more than `delta` between consecutive checks (both ends included): the segment is cut
 /// into ceil(sum_j bound_j |dq_j| / delta) pieces.
@@ -125,9 +135,7 @@ class SphereRobot {
     fail("SphereRobot: model '", model_.name(), "' has no sphere named '", name, "'");
   }
   /// Total volume of the sphere model (overlaps counted twice): the denominator of eq. 4.6.
-  [[nodiscard]] S total_volume() const {
-    return S(4.0 / 3.0 * 3.14159265358979323846) * radii_.array().cube().sum();
-  }
+  [[nodiscard]] S total_volume() const { return spheres_volume(radii_); }
   [[nodiscard]] Data make_data() const { return Data{kinematics::Data<S>(model_)}; }
 
   /// World-frame centres of every sphere for the K configurations in the columns of Q (dof x K):
