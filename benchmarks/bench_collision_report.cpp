@@ -134,26 +134,28 @@ void BM_TwoFields112(benchmark::State& state) {
   CollisionPart<double> env, body;
   env.penetration = body.penetration = VectorXd::Zero(n);
   collision::detail::BoundScratch<double> scratch;
-  scratch.sphere_bound.resize(n);
   const double volume = w.robot.total_volume();
   const double activation = kMode == 1 ? 0.1 : std::numeric_limits<double>::infinity();
   static const std::vector<std::uint8_t> everyone;
   std::size_t k = 0;
-  double exact = 0, outside = 0, near = 0;
+  double exact = 0, outside = 0, near = 0, bounds = 0;
   for (auto _ : state) {
     const std::size_t c = k++ % pool.size();
-    collision::detail::field_part(w.env, pool[c], w.robot.radii(), 0.01, 0.05, everyone, volume, activation, kMode >= 2,
-                                  kMode == 3 ? &G : nullptr, dist, scratch, env);
+    collision::detail::field_part(w.env, pool[c], w.robot.radii(), 0.01, 0.05, everyone, volume, activation,
+                                  kMode == 2 || kMode == 3, kMode == 3 ? &G : nullptr, dist, scratch, env);
     collision::detail::field_part(w.body.field(), pool[c], w.robot.radii(), 0.01, 0.01, w.fields.static_body_spheres,
-                                  volume, activation, kMode >= 2, kMode == 3 ? &G : nullptr, dist, scratch, body);
+                                  volume, activation, kMode == 2 || kMode == 3, kMode == 3 ? &G : nullptr, dist,
+                                  scratch, body);
     benchmark::DoNotOptimize(env.eta);
     benchmark::DoNotOptimize(body.eta);
     exact += double(env.exact_queries + body.exact_queries);
+    bounds += double(env.bound_queries + body.bound_queries);
     outside += double(env.outside_count);
     near += double(env.within_margin + body.within_margin);
   }
   state.counters["exact_per_config"] = exact / double(state.iterations());
   state.counters["outside_per_config"] = outside / double(state.iterations());
+  state.counters["bounds_per_config"] = bounds / double(state.iterations());
   state.counters["within_margin_per_config"] = near / double(state.iterations());
 }
 void BM_TwoFields112_Bounded(benchmark::State& s) { BM_TwoFields112<0>(s); }
@@ -172,7 +174,6 @@ void BM_TwoFields112_BlockSize(benchmark::State& state) {
   CollisionPart<double> e, b;
   e.penetration = b.penetration = VectorXd::Zero(n);
   collision::detail::BoundScratch<double> scratch;
-  scratch.sphere_bound.resize(n);
   static const std::vector<std::uint8_t> everyone;
   const double inf = std::numeric_limits<double>::infinity();
   std::size_t k = 0;
@@ -190,9 +191,25 @@ void BM_TwoFields112_BlockSize(benchmark::State& state) {
   state.counters["exact_per_config"] = exact / double(state.iterations());
 }
 BENCHMARK(BM_TwoFields112_BlockSize)->Arg(4)->Arg(8)->Arg(16);
+// The batched block lower bounds of 112 centres alone (the vectorized pass of the default path):
+// range 0 = the environment field (outside: kOutsideDistance), 1 = the static-body field
+// (outside: the border bound).
+void BM_LowerBounds112(benchmark::State& state) {
+  const World& w = world();
+  const VoxelSdf<double>& field = state.range(0) == 0 ? w.env : w.body.field();
+  const auto& pool = pool_centres();
+  VectorXd lb(w.robot.num_spheres());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    field.lower_bounds(pool[k++ % pool.size()], lb);
+    benchmark::DoNotOptimize(lb.data());
+  }
+}
+BENCHMARK(BM_LowerBounds112)->Arg(0)->Arg(1);
 void BM_TwoFields112_BoundedActivation10cm(benchmark::State& s) { BM_TwoFields112<1>(s); }
 void BM_TwoFields112_EverySphere(benchmark::State& s) { BM_TwoFields112<2>(s); }
 void BM_TwoFields112_Gradients(benchmark::State& s) { BM_TwoFields112<3>(s); }
+
 BENCHMARK(BM_TwoFields112_Bounded);
 BENCHMARK(BM_TwoFields112_BoundedActivation10cm);
 BENCHMARK(BM_TwoFields112_EverySphere);

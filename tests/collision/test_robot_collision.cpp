@@ -401,6 +401,45 @@ TEST(CollisionReport, LowerBoundPathEqualsEvaluatingEverySphere) {
   EXPECT_LT(exact_fast, exact_full);  // the bounds saved work
 }
 
+// With an activation distance the report may stop at a lower bound: the minimum is exact below
+// the activation distance, and otherwise a bound that is itself above it; penetrations never differ.
+TEST(CollisionReport, ActivationDistanceKeepsTheMinimumExactBelowIt) {
+  const CentauroWorld w;
+  const auto acm = AllowedCollisionMatrix::adjacent_and_rigid(centauro());
+  const SelfCollisionPairs<double> self(w.robot, acm, 0.01);
+  auto fields = make_collision_fields(w.env, 0.05, w.body.field(), 0.01, 0.01);
+  fields.static_body_spheres = w.body.sphere_mask(w.robot);
+  CollisionReport<SphereRobot<double>> fast(w.robot), full(w.robot);
+  fast.activation_distance = 0.1;
+  full.all_distances = true;
+  Rng rng(29);
+  Index exact = 0, bounded = 0, saved = 0;
+  for (int t = 0; t < 300; ++t) {
+    const VectorXd q = random_q(w.robot, rng);
+    collision_report(w.robot, fields, self, q, fast);
+    collision_report(w.robot, fields, self, q, full);
+    for (auto [a, b] : {std::pair{&fast.environment, &full.environment}, std::pair{&fast.static_body, &full.static_body}}) {
+      ASSERT_EQ((a->penetration - b->penetration).cwiseAbs().maxCoeff(), 0.0);
+      ASSERT_EQ(a->colliding, b->colliding);
+      ASSERT_EQ(a->outside_count, b->outside_count);
+      if (b->min_clearance < 0.1) {
+        ASSERT_TRUE(a->min_clearance_exact);
+        ASSERT_EQ(a->min_clearance, b->min_clearance);
+        ++exact;
+      } else {
+        ASSERT_LE(a->min_clearance, b->min_clearance);
+        ASSERT_TRUE(a->min_clearance_exact ? a->min_clearance == b->min_clearance : a->min_clearance >= 0.1);
+        bounded += !a->min_clearance_exact;
+      }
+      saved += b->exact_queries - a->exact_queries;
+      ASSERT_EQ(a->bound_queries, w.robot.num_spheres());
+    }
+  }
+  EXPECT_GT(exact, 50);
+  EXPECT_GT(bounded, 10) << exact;
+  EXPECT_GT(saved, 300 * 150);  // most spheres need no exact value
+}
+
 TEST(CollisionReport, BatchedBlockBoundsAreExactLowerBoundsBothPolicies) {
   const CentauroWorld w;
   Rng rng(17);

@@ -389,6 +389,50 @@ TEST(VoxelSdf, PointsOutsideTheGridAreCountedAndReadAsCollision) {
   EXPECT_GT(d(0), kOutsideDistance<double>);
 }
 
+// The batched block bounds run a vectorized kernel in chunks (an axis-aligned one for Matrix3X
+// centres, a general one for posed grids and strided blocks) with a padded tail: every layout and
+// count must give the one-at-a-time bound, under both outside policies.
+TEST(VoxelSdf, BatchedLowerBoundsEqualOneAtATimeForEveryLayoutCountAndPolicy) {
+  OccupancyGrid<double> aligned_grid(posed_spec(Pose<double>{}, kSceneRegion, kH, 0.03));
+  aligned_grid.add(test::reference_scene());
+  const VoxelSdf<double> aligned(aligned_grid), posed = scene_field();
+  Rng rng(23);
+  const AlignedBox3<double> wide(kSceneRegion.min() - Vector3d::Constant(0.2), kSceneRegion.max() + Vector3d::Constant(0.2));
+  for (const VoxelSdf<double>* base : {&aligned, &posed}) {
+    for (OutsidePolicy policy : {OutsidePolicy::kCollision, OutsidePolicy::kLowerBound}) {
+      VoxelSdf<double> f = *base;  // a copy: same samples, its own policy
+      f.set_outside_policy(policy);
+      ASSERT_EQ(f.values().size(), base->values().size());
+      ASSERT_TRUE(std::equal(f.values().begin(), f.values().end(), base->values().begin()));
+      for (Index n : {0, 1, 15, 16, 17, 33, 200}) {
+        Eigen::MatrixXd M(6, n);  // rows 0-2 as a strided block (outer stride 6)
+        for (Index i = 0; i < n; ++i) M.col(i) << random_point(rng, wide), 9.0, 9.0, 9.0;
+        const Matrix3X<double> P = M.topRows(3);
+        Eigen::VectorXd lb(n), lb_strided(n);
+        f.lower_bounds(P, lb);
+        f.lower_bounds(M.topRows(3), lb_strided);
+        Index outside = 0;
+        for (Index i = 0; i < n; ++i) {
+          const double one = f.lower_bound(P.col(i));
+          ASSERT_NEAR(lb(i), one, 1e-9) << "n " << n << " point " << i;
+          ASSERT_NEAR(lb_strided(i), one, 1e-9) << "n " << n << " point " << i;
+          ASSERT_LE(lb(i), f.distance(P.col(i)) + 1e-12);
+          outside += !f.contains(P.col(i));
+        }
+        if (n == 200) {
+          EXPECT_GT(outside, 10);  // the outside branch is exercised
+        }
+      }
+    }
+  }
+  // Outside under kLowerBound: the largest per-axis excess, no larger than the Euclidean bound.
+  VoxelSdf<double> f = aligned;
+  f.set_outside_policy(OutsidePolicy::kLowerBound);
+  const Vector3d corner = f.bounds().max() + Vector3d(0.3, 0.4, 0.0);
+  EXPECT_NEAR(f.lower_bound(corner) - f.lower_bound(f.bounds().max() + Vector3d(0.0, 0.4, 0.0)), 0.0, 1e-9);
+  EXPECT_LT(f.lower_bound(corner), f.distance(corner));
+}
+
 TEST(VoxelSdf, RejectsBadInput) {
   GridSpec<double> spec{Pose<double>{}, Vector3d::Zero(), Vector3d::Ones(), 0.0};
   EXPECT_THAT(thrown_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: resolution must be positive"));

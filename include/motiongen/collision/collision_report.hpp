@@ -86,6 +86,7 @@ struct CollisionPart {
   Index within_margin = 0;  // spheres with d_p > 0
   Index outside_count = 0;  // field: spheres whose centre lies outside the field's domain
   Index exact_queries = 0;  // field: exact trilinear evaluations made (the rest used lower bounds)
+  Index bound_queries = 0;  // field: sphere lower bounds read (the rest were exact from the start)
 };
 
 namespace detail {
@@ -150,11 +151,82 @@ concept HasLowerBounds = requires(const F& f, const P& p, const Matrix3X<typenam
   f.lower_bounds(C, lb);
 };
 
-// Scratch of the bounded path, sized once per report.
+// Scratch of the bounded path, sized on first use.
 template <class S>
 struct BoundScratch {
-  VectorX<S> sphere_bound;
+  VectorX<S> sphere_bound;       // per sphere: clearance lower bound (+inf once evaluated or masked)
+  std::vector<Index> candidate;  // spheres whose bound is below the threshold
 };
+
+// The bounded path of field_part. Every sphere's exact block lower bound comes from one batched
+// pass (field.lower_bounds); the exact value is needed only below the threshold
+// max(min(best exact clearance so far, activation), margin). The smallest bound is evaluated
+// first, so that the threshold drops early, then every bound still below the (falling)
+// threshold. The smallest bound skipped is kept: the reported minimum is the smaller of it and
+// the best exact clearance, so it is exact below `activation` and a bound above it. The results
+// are those of evaluating every sphere (tested).
+template <class S, class F, class Account>
+void bounded_field_part(const F& field, const Matrix3X<S>& C, const VectorX<S>& radii, S padding, S margin,
+                        const std::vector<std::uint8_t>& mask, const Account& account, S activation,
+                        VectorX<S>& dist, BoundScratch<S>& scratch, CollisionPart<S>& part) {
+  const Index n = C.cols();
+  const S inf = std::numeric_limits<S>::infinity();
+  const auto threshold = [&] { return std::max(std::min(part.min_clearance, activation), margin); };
+  if (scratch.sphere_bound.size() != n) scratch.sphere_bound.resize(n);  // first use only
+  if (scratch.candidate.size() != static_cast<std::size_t>(n)) scratch.candidate.resize(static_cast<std::size_t>(n));
+  dist.setConstant(std::numeric_limits<S>::quiet_NaN());  // not evaluated
+  part.bound_queries = n;
+  if (n == 0) return;
+  // Clearance bounds, +inf for masked spheres, in branch-free loops the compiler vectorizes.
+  field.lower_bounds(C, scratch.sphere_bound);
+  S* cb = scratch.sphere_bound.data();
+  const S* r = radii.data();
+  if (mask.empty()) {
+    for (Index i = 0; i < n; ++i) cb[i] -= r[i] + padding;
+  } else {
+    const std::uint8_t* use = mask.data();
+    for (Index i = 0; i < n; ++i) cb[i] = use[i] != 0 ? cb[i] - r[i] - padding : inf;
+  }
+  const auto evaluate = [&](Index i) {
+    account(i, field.distance_unchecked(C.col(i)));
+    cb[i] = inf;
+  };
+  // The smallest bound first: a vectorized minimum, then its index.
+  const S lowest = scratch.sphere_bound.minCoeff();
+  if (lowest < threshold()) {
+    Index i = 0;
+    while (!(cb[i] == lowest)) ++i;
+    evaluate(i);
+  }
+  // Then every bound below the falling threshold. Few are: they are gathered 8 at a time after a
+  // vectorized count, their samples fetched ahead (they overlap their cache misses), then evaluated
+  // while their bound is still below the threshold.
+  S t = threshold();
+  Index* cand = scratch.candidate.data();
+  Index m = 0;
+  constexpr Index kChunk = 8;
+  Index i0 = 0;
+  for (; i0 + kChunk <= n; i0 += kChunk) {
+    // The chunk's minimum (vectorized): usually the whole chunk is above.
+    if (scratch.sphere_bound.template segment<kChunk>(i0).minCoeff() < t)
+      for (Index i = i0; i < i0 + kChunk; ++i)
+        if (cb[i] < t) cand[m++] = i;
+  }
+  for (Index i = i0; i < n; ++i)
+    if (cb[i] < t) cand[m++] = i;
+  if constexpr (requires { field.prefetch(C.col(0)); })
+    for (Index k = 0; k < m; ++k) field.prefetch(C.col(cand[k]));
+  for (Index k = 0; k < m; ++k)
+    if (cb[cand[k]] < t) {
+      evaluate(cand[k]);
+      t = threshold();
+    }
+  const S skipped = scratch.sphere_bound.minCoeff();
+  if (skipped < part.min_clearance) {
+    part.min_clearance = skipped;
+    part.min_clearance_exact = false;
+  }
+}
 
 // One field's part. `mask` empty = every sphere. With a field that has lower bounds it computes
 // the exact value only where a sphere may penetrate (bound below the margin) or be the closest
@@ -170,7 +242,7 @@ void field_part(const F& field, const Matrix3X<S>& C, const VectorX<S>& radii, S
   part.min_clearance_exact = true;
   part.penetration.setZero();
   part.penetration_sum = part.overlap_volume = part.eta = S(0);
-  part.colliding = part.within_margin = part.outside_count = part.exact_queries = 0;
+  part.colliding = part.within_margin = part.outside_count = part.exact_queries = part.bound_queries = 0;
   auto use = [&](Index i) { return mask.empty() || mask[static_cast<std::size_t>(i)] != 0; };
   auto account = [&](Index i, S d) {
     ++part.exact_queries;
@@ -192,39 +264,7 @@ void field_part(const F& field, const Matrix3X<S>& C, const VectorX<S>& radii, S
   };
   if constexpr (HasLowerBounds<F, decltype(C.col(0))>) {
     if (!all && G == nullptr) {
-      // Every sphere's block bound in one pass; the smallest is evaluated first, so that the
-      // threshold (margin, or the best exact clearance below `activation`) drops early. The
-      // smallest bound of everything skipped is kept: the reported minimum is the smaller of it
-      // and the best exact clearance, so it is exact below `activation` and a bound above.
-      if (scratch.sphere_bound.size() != n) scratch.sphere_bound.resize(n);  // first use only
-      field.lower_bounds(C, scratch.sphere_bound);
-      Index first = -1;
-      S best_lb = std::numeric_limits<S>::infinity();
-      for (Index i = 0; i < n; ++i) {
-        const S lb = use(i) ? scratch.sphere_bound(i) - radii(i) - padding : std::numeric_limits<S>::infinity();
-        scratch.sphere_bound(i) = lb;
-        if (lb < best_lb) {
-          best_lb = lb;
-          first = i;
-        }
-      }
-      dist.setConstant(std::numeric_limits<S>::quiet_NaN());  // not evaluated
-      if (first >= 0) account(first, field.distance_unchecked(C.col(first)));
-      const auto threshold = [&] { return std::max(std::min(part.min_clearance, activation), margin); };
-      S skipped = std::numeric_limits<S>::infinity();
-      for (Index i = 0; i < n; ++i) {
-        const S lb = scratch.sphere_bound(i);
-        if (i == first || lb == std::numeric_limits<S>::infinity()) continue;
-        if (!(lb < threshold())) {
-          skipped = std::min(skipped, lb);
-          continue;
-        }
-        account(i, field.distance_unchecked(C.col(i)));
-      }
-      if (skipped < part.min_clearance) {
-        part.min_clearance = skipped;
-        part.min_clearance_exact = false;
-      }
+      bounded_field_part(field, C, radii, padding, margin, mask, account, activation, dist, scratch, part);
       part.eta = part.overlap_volume / total_volume;
       return;
     }

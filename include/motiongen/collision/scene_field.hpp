@@ -85,6 +85,10 @@ class EnvironmentField {
     sdf_.lower_bounds(P_W, lb);
   }
   template <class D>
+  void prefetch(const Eigen::MatrixBase<D>& p_W) const {
+    sdf_.prefetch(p_W);
+  }
+  template <class D>
   [[nodiscard]] S distance_unchecked(const Eigen::MatrixBase<D>& p_W, Vector3<S>* grad_W = nullptr) const {
     return sdf_.distance_unchecked(p_W, grad_W);
   }

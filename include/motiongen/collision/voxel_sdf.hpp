@@ -21,25 +21,97 @@
 // closest or penetrate. Larger blocks: a smaller table, looser bounds, more exact queries
 // (bench_collision_report, BM_TwoFields112_BlockSize: 4 was fastest on the shelf scene).
 //
+// lower_bounds() runs the batch through a branch-free kernel, in chunks of 16 points for double
+// (32 for float), that the compiler vectorizes (bench_collision_report, BM_LowerBounds112).
+//
 // Values are stored as float (4 bytes a voxel; 6 M voxels for a 2 x 2 x 1.5 m scene at 1 cm take
-// 24 MB); float holds them to < 0.2 um over a few metres. Queries compute in S.
+// 24 MB), in a buffer on transparent huge pages where the OS offers them (detail::SampleBuffer);
+// float holds them to < 0.2 um over a few metres. Queries compute in S.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <memory>
+#include <new>
+#include <span>
+#include <utility>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "motiongen/collision/edt.hpp"
 #include "motiongen/collision/voxel_grid.hpp"
 
 namespace motiongen::collision {
 
+namespace detail {
+
+/// The samples of a field: one float array, aligned to 2 MiB when it is at least that large and,
+/// on Linux, marked for transparent huge pages (madvise). A scene field is tens of megabytes and
+/// the exact queries land anywhere in it: on 4 KiB pages nearly every query misses the TLB.
+/// Where huge pages are unavailable it is an ordinary aligned array.
+class SampleBuffer {
+ public:
+  SampleBuffer() = default;
+  explicit SampleBuffer(const std::vector<float>& v) : SampleBuffer(v.size()) {
+    std::copy(v.begin(), v.end(), data_.get());
+  }
+  SampleBuffer(const SampleBuffer& o) : SampleBuffer(o.size_) { std::copy(o.begin(), o.end(), data_.get()); }
+  SampleBuffer& operator=(const SampleBuffer& o) {
+    if (this != &o) *this = SampleBuffer(o);
+    return *this;
+  }
+  SampleBuffer(SampleBuffer&& o) noexcept : data_(std::move(o.data_)), size_(std::exchange(o.size_, 0)) {}
+  SampleBuffer& operator=(SampleBuffer&& o) noexcept {
+    data_ = std::move(o.data_);
+    size_ = std::exchange(o.size_, 0);
+    return *this;
+  }
+  ~SampleBuffer() = default;
+
+  [[nodiscard]] const float* data() const { return data_.get(); }
+  [[nodiscard]] float* data() { return data_.get(); }
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] const float* begin() const { return data_.get(); }
+  [[nodiscard]] const float* end() const { return data_.get() + size_; }
+  float& operator[](std::size_t i) { return data_[i]; }
+  const float& operator[](std::size_t i) const { return data_[i]; }
+
+ private:
+  static constexpr std::size_t kHugePage = std::size_t(2) << 20;
+  struct Free {
+    void operator()(float* p) const { std::free(p); }
+  };
+  explicit SampleBuffer(std::size_t n) : size_(n) {
+    const std::size_t bytes = std::max<std::size_t>(n * sizeof(float), 64);
+    const bool huge = bytes >= kHugePage;
+    const std::size_t align = huge ? kHugePage : 64;
+    const std::size_t rounded = (bytes + align - 1) / align * align;  // aligned_alloc needs a multiple
+    void* p = std::aligned_alloc(align, rounded);
+    if (p == nullptr) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (huge) (void)madvise(p, rounded, MADV_HUGEPAGE);  // a hint: failure leaves 4 KiB pages
+#endif
+    data_.reset(static_cast<float*>(p));
+  }
+  std::unique_ptr<float[], Free> data_;
+  std::size_t size_ = 0;
+};
+
+}  // namespace detail
+
 /// What a field returns outside its region. kCollision: kOutsideDistance, counted in
 /// outside_count (a scene's environment: nothing is known there). kLowerBound: a conservative
 /// distance, dist(p, region) + the smallest sample on the region's border layer, for fields whose
 /// obstacles all lie inside the region (the robot's static body): the segment from p to the
 /// nearest obstacle point crosses the border, so the true distance is at least that. Not counted.
+/// lower_bound() and lower_bounds() there use the largest per-axis distance to the region instead
+/// of the Euclidean one (looser, and no square root in the vectorized pass).
 enum class OutsidePolicy { kCollision, kLowerBound };
 
 template <class S = double>
@@ -51,13 +123,17 @@ class VoxelSdf {
   /// Builds the field of `grid`'s occupancy: two exact EDTs, O(voxels). `block_size` (a power of
   /// two, 2 to 64) sets the lower-bound blocks.
   explicit VoxelSdf(const OccupancyGrid<S>& grid, Index block_size = 4)
-      : geometry_(grid.geometry()), values_(signed_distance_transform(grid.occupancy(), geometry_.dims())) {
+      : geometry_(grid.geometry()) {
     check(block_size >= 2 && block_size <= 64 && (block_size & (block_size - 1)) == 0,
           "VoxelSdf: block_size must be a power of two in [2, 64], got ", block_size);
     block_ = block_size;
     while ((Index(1) << block_shift_) < block_) ++block_shift_;
     const float h = static_cast<float>(geometry_.resolution());
-    for (auto& v : values_) v *= h;  // voxel units -> metres
+    {
+      std::vector<float> v = signed_distance_transform(grid.occupancy(), geometry_.dims());
+      for (auto& x : v) x *= h;  // voxel units -> metres
+      values_ = detail::SampleBuffer(v);
+    }
     c000_G_ = geometry_.centre_G(0, 0, 0);
     inv_h_ = S(1) / geometry_.resolution();
     // u = A p_W + b maps a world point to voxel-centre coordinates in one affine step.
@@ -86,7 +162,7 @@ class VoxelSdf {
     Index b[3];
     for (int a = 0; a < 3; ++a) {
       if (!(u(a) >= S(-0.5) && u(a) <= hi_(a)))
-        return policy_ == OutsidePolicy::kLowerBound ? outside_bound(p_W, nullptr) : kOutsideDistance<S>;
+        return policy_ == OutsidePolicy::kLowerBound ? outside_lower_bound(p_W) : kOutsideDistance<S>;
       // u in [-1/2, n - 1/2]: the base sample is floor(u) clamped to [0, n - 2].
       const Index i0 = std::clamp<Index>(static_cast<Index>(u(a)), 0, last_(a));
       b[a] = i0 >> block_shift_;
@@ -94,35 +170,38 @@ class VoxelSdf {
     return S(block_min_[static_cast<std::size_t>(b[0] + block_dims_(0) * (b[1] + block_dims_(1) * b[2]))]);
   }
 
-  /// lower_bound() of every column of P_W (3 x N) into lb (N entries), in one tight loop (the
-  /// block table is small enough for the cache). Outside the region: kOutsideDistance, or the
-  /// border bound under OutsidePolicy::kLowerBound. Unchecked points (finite), checked sizes.
+  /// lower_bound() of every column of P_W (3 x N) into lb (N entries). Outside the region:
+  /// kOutsideDistance, or the border bound under OutsidePolicy::kLowerBound. Unchecked points
+  /// (finite), checked sizes. Points go through in chunks of kBoundChunk, each step a loop over the
+  /// chunk with no branch, so that the compiler vectorizes it (the block table is small enough to
+  /// stay in cache: the pass is bound by arithmetic, not memory).
   void lower_bounds(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> lb) const {
     check_size(lb.size(), P_W.cols(), kName, "::lower_bounds: output lb");
-    const Index n = P_W.cols();
-    const S* p = P_W.data();
-    S* out = lb.data();
-    // Locals, not members: the stores to `out` (doubles) could alias the double members, which
-    // would make the compiler reload them on every iteration.
-    const Matrix3<S> A = A_;
-    const Vector3<S> b0 = b_, hi = hi_;
-    const Index l0 = last_(0), l1 = last_(1), l2 = last_(2), shift = block_shift_;
-    const Index bx = block_dims_(0), bxy = block_dims_(0) * block_dims_(1);
-    const float* table = block_min_.data();
-    const S h = geometry_.resolution(), border = border_min_;
-    const bool bound_outside = policy_ == OutsidePolicy::kLowerBound;
-    for (Index i = 0; i < n; ++i) {
-      const Vector3<S> u = A * Eigen::Map<const Vector3<S>>(p + 3 * i) + b0;
-      const Vector3<S> c = u.cwiseMax(S(-0.5)).cwiseMin(hi);
-      const bool inside = c == u;
-      // floor(u) clamped to [0, n - 2]: c >= -1/2, so truncating max(c, 0) is the floor.
-      const Index k0 = std::min<Index>(static_cast<Index>(std::max(c(0), S(0))), l0) >> shift;
-      const Index k1 = std::min<Index>(static_cast<Index>(std::max(c(1), S(0))), l1) >> shift;
-      const Index k2 = std::min<Index>(static_cast<Index>(std::max(c(2), S(0))), l2) >> shift;
-      const S v = S(table[k0 + bx * k1 + bxy * k2]);
-      // Outside: the border bound (distance to the region in voxels, times h) or "collision".
-      out[i] = inside ? v : bound_outside ? (u - c).norm() * h + border : kOutsideDistance<S>;
+    batched_bounds(P_W, lb.data());
+  }
+
+  /// Asks the cache for the samples distance(p_W) reads (the four lines of its 8-sample
+  /// stencil), so that several queries known in advance overlap their memory latency. No effect
+  /// on any result; nothing for a point outside the region.
+  template <class D>
+  void prefetch(const Eigen::MatrixBase<D>& p_W) const {
+#if defined(__GNUC__)
+    const Vector3<S> u = to_grid(p_W);
+    const GridDims& n = geometry_.dims();
+    Index i[3];
+    for (int a = 0; a < 3; ++a) {
+      if (!(u(a) >= S(-0.5) && u(a) <= hi_(a))) return;
+      i[a] = std::min<Index>(static_cast<Index>(std::max(u(a), S(0))), last_(a));
     }
+    const Index sy = n(0), sz = n(0) * n(1);
+    const float* c = values_.data() + (i[0] + sy * i[1] + sz * i[2]);
+    __builtin_prefetch(c);
+    __builtin_prefetch(c + sy);
+    __builtin_prefetch(c + sz);
+    __builtin_prefetch(c + sy + sz);
+#else
+    (void)p_W;
+#endif
   }
 
   [[nodiscard]] const GridGeometry<S>& geometry() const { return geometry_; }
@@ -134,7 +213,8 @@ class VoxelSdf {
           ", ", k, ") outside dims (", n(0), ", ", n(1), ", ", n(2), ")");
     return S(values_[static_cast<std::size_t>(geometry_.index(i, j, k))]);
   }
-  [[nodiscard]] const std::vector<float>& values() const { return values_; }
+  /// Every sample in metres, x fastest (GridGeometry::index).
+  [[nodiscard]] std::span<const float> values() const { return {values_.data(), values_.size()}; }
   [[nodiscard]] bool contains(const Vector3<S>& p_W) const { return geometry_.contains(p_W); }
 
   [[nodiscard]] S distance(const Vector3<S>& p_W, Vector3<S>* grad_W = nullptr) const {
@@ -223,12 +303,107 @@ class VoxelSdf {
     return c0 + fz * (c1 - c0);
   }
 
+  static constexpr Index kBoundChunk = 64 / static_cast<Index>(sizeof(S)) * 2;  // two cache lines of S
+
+  // The batched bounds: points in chunks of kBoundChunk (a short tail padded with copies of the
+  // last point), each chunk's steps loops without branches, so that the compiler vectorizes them
+  // (the block table is small enough to stay in cache: the pass is bound by arithmetic).
+  void batched_bounds(const Eigen::Ref<const Matrix3X<S>>& P_W, S* out) const {
+    const Index n = P_W.cols(), stride = P_W.outerStride();
+    const S* p = P_W.data();
+    Index i = 0;
+    // The common case, centres of a Matrix3X in a grid with the world's axes, gets its own kernel.
+    if (stride == 3 && axis_aligned_)
+      for (; i + kBoundChunk <= n; i += kBoundChunk) bound_chunk<3, true>(p + 3 * i, 3, out + i);
+    else
+      for (; i + kBoundChunk <= n; i += kBoundChunk) bound_chunk<0, false>(p + stride * i, stride, out + i);
+    if (i == n) return;
+    alignas(64) S q[3 * kBoundChunk];
+    alignas(64) S tail[kBoundChunk];
+    for (Index j = 0; j < kBoundChunk; ++j)
+      for (int a = 0; a < 3; ++a) q[3 * j + a] = p[stride * std::min(i + j, n - 1) + a];
+    if (axis_aligned_)
+      bound_chunk<3, true>(q, 3, tail);
+    else
+      bound_chunk<3, false>(q, 3, tail);
+    for (Index j = 0; i + j < n; ++j) out[i + j] = tail[j];
+  }
+
+  // The bounds of kBoundChunk points at p (column stride kStride, or `stride` when kStride is 0)
+  // into out: the affine map into voxel coordinates, the clamped block index (floor(u) clamped to
+  // [0, n - 2], shifted by the block side), the table loads, and the outside value where needed.
+  // kAxisAligned: the grid's rotation is the identity, so the map is a scale and a shift.
+  template <int kStride, bool kAxisAligned>
+  void bound_chunk(const S* p, Index stride, S* out) const {
+    constexpr Index W = kBoundChunk;
+    const Index st = kStride > 0 ? kStride : stride;
+    alignas(64) S u[3][W];
+    alignas(64) std::int32_t k[W];
+    alignas(64) float vf[W];
+    alignas(64) S v[W];
+    const S a00 = A_(0, 0), a01 = A_(0, 1), a02 = A_(0, 2), a10 = A_(1, 0), a11 = A_(1, 1), a12 = A_(1, 2);
+    const S a20 = A_(2, 0), a21 = A_(2, 1), a22 = A_(2, 2), b0 = b_(0), b1 = b_(1), b2 = b_(2);
+    const S s = inv_h_;
+    for (Index j = 0; j < W; ++j) {
+      const S x = p[st * j], y = p[st * j + 1], z = p[st * j + 2];
+      if constexpr (kAxisAligned) {
+        u[0][j] = s * x + b0;
+        u[1][j] = s * y + b1;
+        u[2][j] = s * z + b2;
+      } else {
+        u[0][j] = a00 * x + a01 * y + a02 * z + b0;
+        u[1][j] = a10 * x + a11 * y + a12 * z + b1;
+        u[2][j] = a20 * x + a21 * y + a22 * z + b2;
+      }
+    }
+    const S l0 = S(last_(0)), l1 = S(last_(1)), l2 = S(last_(2));
+    const std::int32_t shift = static_cast<std::int32_t>(block_shift_);
+    const std::int32_t bx = static_cast<std::int32_t>(block_dims_(0));
+    const std::int32_t bxy = static_cast<std::int32_t>(block_dims_(0) * block_dims_(1));
+    for (Index j = 0; j < W; ++j) {
+      // Clamping before the conversion keeps it defined for points far outside.
+      const std::int32_t kx = static_cast<std::int32_t>(std::min(std::max(u[0][j], S(0)), l0)) >> shift;
+      const std::int32_t ky = static_cast<std::int32_t>(std::min(std::max(u[1][j], S(0)), l1)) >> shift;
+      const std::int32_t kz = static_cast<std::int32_t>(std::min(std::max(u[2][j], S(0)), l2)) >> shift;
+      k[j] = kx + bx * ky + bxy * kz;
+    }
+    const float* table = block_min_.data();
+    // Unrolled scalar loads: faster than a vector gather instruction on current x86 cores (the
+    // table lines of one configuration are in L1; a gather is micro-coded).
+#pragma GCC unroll 16
+    for (Index j = 0; j < W; ++j) vf[j] = table[k[j]];
+    for (Index j = 0; j < W; ++j) v[j] = S(vf[j]);
+    const S h0 = hi_(0), h1 = hi_(1), h2 = hi_(2), lo = S(-0.5);
+    if (policy_ == OutsidePolicy::kLowerBound) {
+      // Outside: the largest per-axis distance to the region (in voxels, times h) plus the border
+      // minimum, a lower bound of the Euclidean one that distance() returns (no square root: a
+      // loop of std::sqrt does not vectorize, because of errno).
+      const S h = geometry_.resolution(), border = border_min_;
+      for (Index j = 0; j < W; ++j) {
+        const S ex = std::max(std::max(lo - u[0][j], u[0][j] - h0), S(0));
+        const S ey = std::max(std::max(lo - u[1][j], u[1][j] - h1), S(0));
+        const S ez = std::max(std::max(lo - u[2][j], u[2][j] - h2), S(0));
+        const S e = std::max(std::max(ex, ey), ez);
+        out[j] = e > S(0) ? e * h + border : v[j];
+      }
+    } else {
+      for (Index j = 0; j < W; ++j) {
+        // Bitwise &: no short-circuit branches in the loop.
+        const bool inside = (u[0][j] >= lo) & (u[0][j] <= h0) & (u[1][j] >= lo) & (u[1][j] <= h1) &
+                            (u[2][j] >= lo) & (u[2][j] <= h2);
+        out[j] = inside ? v[j] : kOutsideDistance<S>;
+      }
+    }
+  }
+
   // Block (bx, by, bz) covers base samples i0 in [B b, B b + B - 1] per axis; their stencils
   // read samples up to B b + B, clipped to the grid.
   void build_block_minima() {
     const GridDims& n = geometry_.dims();
     const Index B = block_;
     for (int a = 0; a < 3; ++a) block_dims_(a) = (n(a) - 2) / B + 1;  // base samples 0..n-2
+    // lower_bounds() indexes the table in int32 (a grid of GridGeometry::kMaxVoxels has far fewer blocks).
+    check(block_dims_.prod() < (Index(1) << 31), "VoxelSdf: ", block_dims_.prod(), " lower-bound blocks exceed int32");
     block_min_.assign(static_cast<std::size_t>(block_dims_.prod()), 0.0f);
     for (Index bz = 0; bz < block_dims_(2); ++bz)
       for (Index by = 0; by < block_dims_(1); ++by)
@@ -267,6 +442,15 @@ class VoxelSdf {
     return S(m);
   }
 
+  // OutsidePolicy::kLowerBound, for lower_bound(): the largest per-axis distance to the region plus
+  // the border minimum (the same value as lower_bounds()).
+  template <class D>
+  S outside_lower_bound(const Eigen::MatrixBase<D>& p_W) const {
+    const Vector3<S> u = to_grid(p_W);
+    const Vector3<S> c = u.cwiseMax(S(-0.5)).cwiseMin(hi_);
+    return (u - c).cwiseAbs().maxCoeff() * geometry_.resolution() + border_min_;
+  }
+
   // OutsidePolicy::kLowerBound: distance to the region (in the grid frame) plus the border minimum;
   // its gradient points away from the region.
   template <class D>
@@ -280,7 +464,7 @@ class VoxelSdf {
   }
 
   GridGeometry<S> geometry_;
-  std::vector<float> values_;
+  detail::SampleBuffer values_;
   OutsidePolicy policy_ = OutsidePolicy::kCollision;
   S border_min_ = S(0);
   std::vector<float> block_min_;
