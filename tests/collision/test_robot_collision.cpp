@@ -1,8 +1,13 @@
 // Robot spheres (PlanningRobot), self-collision and the collision report.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -11,6 +16,7 @@
 #include "motiongen/collision/static_body.hpp"
 #include "motiongen/collision/voxel_sdf.hpp"
 #include "motiongen/core/rng.hpp"
+#include "motiongen/kinematics/model_builder.hpp"
 #include "motiongen/kinematics/urdf.hpp"
 #include "sdf_test_util.hpp"
 
@@ -558,6 +564,73 @@ TEST(StaticBody, FieldCoversTheModelsStaticShapesAndMasksFirstArmLinks) {
   }
   EXPECT_GT(masked, 0);
   EXPECT_LT(masked, 20);
+}
+
+// A mesh on a static link (the vendor arm's link1, made static by locking joint1) is filled as a
+// solid: negative inside, and within the documented one-sided bounds of the exact union of the
+// static shapes (the STL is a 0.08 x 0.08 x 0.16 m box, tests/data/vendor_robot/README.md).
+TEST(StaticBody, MeshesOnStaticLinksAreFilledAsSolids) {
+  const std::string data = MOTIONGEN_TEST_DATA_DIR;
+  const kinematics::Model<double> arm =
+      kinematics::ModelBuilder<double>(kinematics::load_urdf_file(data + "/vendor_robot/urdf/vendor_arm.urdf",
+                                                                  kinematics::UrdfOptions{{data}}))
+          .lock_joints({{"joint1", 0.0}})
+          .build();
+  const StaticBodyField<double> body(arm, StaticBodyOptions<double>{0.01, 0.1});
+  const auto& names = body.element_names();
+  ASSERT_NE(std::find(names.begin(), names.end(), "link1_shell"), names.end());
+  kinematics::Data<double> d(arm);
+  kinematics::forward_kinematics(arm, d, arm.neutral_configuration());
+  PrimitiveUnion<double> exact;
+  for (const auto& e : arm.collision_elements()) {
+    if (std::find(names.begin(), names.end(), e.name) == names.end()) continue;
+    const Pose<double> X = d.X_W_link[static_cast<std::size_t>(e.link)] * e.origin;
+    switch (e.type) {
+      case kinematics::ShapeType::kBox: exact.add(Box<double>(X, e.size)); break;
+      case kinematics::ShapeType::kCylinder: exact.add(Cylinder<double>(X, e.size.x(), e.size.y())); break;
+      case kinematics::ShapeType::kSphere: exact.add(Sphere<double>(X, e.radius())); break;
+      case kinematics::ShapeType::kMesh: exact.add(Box<double>(X, Vector3d(0.08, 0.08, 0.16))); break;
+    }
+  }
+  const auto shell = std::find_if(arm.collision_elements().begin(), arm.collision_elements().end(),
+                                  [](const auto& e) { return e.name == "link1_shell"; });
+  const Pose<double> X_shell = d.X_W_link[static_cast<std::size_t>(shell->link)] * shell->origin;
+  EXPECT_LT(body.field().distance(X_shell.p), -0.03);  // the box's centre: 4 cm deep
+  Rng rng(31);
+  const AlignedBox3<double> region = body.field().bounds();
+  int near = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vector3d p = test::random_point(rng, region);
+    const double truth = exact.distance(p);
+    // Outside only: inside overlapping parts the union's minimum is not its signed distance.
+    if (truth <= 0.0 || truth > 0.08) continue;
+    ++near;
+    const double error = body.field().distance(p) - truth;
+    ASSERT_LE(error, 0.45 * 0.01) << p.transpose();  // the dangerous side, below the 1 cm padding
+    ASSERT_GE(error, -2.0 * 0.01) << p.transpose();
+  }
+  EXPECT_GT(near, 300) << near;
+}
+
+// A mesh that is not closed on a static link is an error naming the model, element and edge.
+TEST(StaticBody, OpenMeshOnAStaticLinkIsAnErrorNamingTheElement) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("motiongen_static_open_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream stl(dir / "open.stl");
+    stl << "solid open\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.1 0 0\nvertex 0 0.1 0\n"
+           "endloop\nendfacet\nendsolid open\n";
+    std::ofstream urdf(dir / "open.urdf");
+    urdf << "<robot name=\"opened\"><link name=\"base\"><collision name=\"lid\"><geometry>"
+            "<mesh filename=\"open.stl\"/></geometry></collision></link></robot>\n";
+  }
+  const kinematics::Model<double> m = kinematics::load_urdf_file(dir / "open.urdf");
+  const std::string msg = thrown_message([&] { StaticBodyField<double>(m, StaticBodyOptions<double>{}); });
+  std::filesystem::remove_all(dir);
+  EXPECT_NE(msg.find("opened"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("lid"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("hole"), std::string::npos) << msg;
 }
 
 }  // namespace

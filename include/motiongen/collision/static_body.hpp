@@ -12,8 +12,12 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "motiongen/kinematics/mesh.hpp"
+
+#include "motiongen/collision/mesh_fill.hpp"
 #include "motiongen/collision/primitives.hpp"
 #include "motiongen/collision/sphere_robot.hpp"
 #include "motiongen/collision/voxel_grid.hpp"
@@ -32,9 +36,10 @@ class StaticBodyField {
  public:
   using Scalar = S;
 
-  /// Rasterizes every box, cylinder and sphere element of `model` on a static link. Meshes on
-  /// static links are an error (fill them into an OccupancyGrid with mesh_fill.hpp and build the
-  /// field yourself) rather than silently left out.
+  /// Rasterizes every box, cylinder, sphere and mesh element of `model` on a static link. Meshes
+  /// are read from their files (kinematics/mesh.hpp: STL, with the element's scale) and filled as
+  /// solids; a mesh that is not closed is an error naming the element and its first bad edge (a
+  /// robot's body has no "surface" marking, and a hole would leave its inside free).
   StaticBodyField(const kinematics::Model<S>& model, const StaticBodyOptions<S>& options)
       : field_(build(model, options, names_, static_links_)) {
     field_.set_outside_policy(OutsidePolicy::kLowerBound);
@@ -82,6 +87,9 @@ class StaticBodyField {
     kinematics::Data<S> data(model);
     kinematics::forward_kinematics(model, data, model.neutral_configuration());
     PrimitiveUnion<S> shapes;
+    std::vector<std::pair<kinematics::TriangleMesh<S>, Pose<S>>> meshes;
+    std::vector<std::string> mesh_names;
+    AlignedBox3<S> box;  // of everything static, in the world (= root) frame
     for (const auto& e : model.collision_elements()) {
       if (!static_links[static_cast<std::size_t>(e.link)]) continue;
       const Pose<S> X = data.X_W_link[static_cast<std::size_t>(e.link)] * e.origin;
@@ -89,21 +97,30 @@ class StaticBodyField {
         case kinematics::ShapeType::kBox: shapes.add(Box<S>(X, e.size)); break;
         case kinematics::ShapeType::kCylinder: shapes.add(Cylinder<S>(X, e.size.x(), e.size.y())); break;
         case kinematics::ShapeType::kSphere: shapes.add(Sphere<S>(X, e.radius())); break;
-        case kinematics::ShapeType::kMesh:
-          fail("StaticBodyField: model '", model.name(), "': element '", e.name, "' on static link '",
-               model.link_name(e.link), "' is a mesh; fill it with mesh_fill.hpp and build the field directly");
+        case kinematics::ShapeType::kMesh: {
+          const std::string name = "model '" + model.name() + "': element '" + e.name + "' on static link '" +
+                                   model.link_name(e.link) + "'";
+          kinematics::TriangleMesh<S> mesh = kinematics::load_collision_mesh(model, e);
+          check_closed_mesh(mesh, name);
+          for (Index v = 0; v < mesh.vertices.cols(); ++v) box.extend(X * Vector3<S>(mesh.vertices.col(v)));
+          meshes.emplace_back(std::move(mesh), X);
+          mesh_names.push_back(name);
+          break;
+        }
       }
       names.push_back(e.name);
     }
     check(!names.empty(), "StaticBodyField: model '", model.name(), "' has no collision elements on static links");
-    const AlignedBox3<S> box = shapes.bounds();
+    if (!shapes.parts().empty()) box.extend(shapes.bounds());
     GridSpec<S> spec;
     spec.min_G = box.min().array() - options.extent;
     spec.max_G = box.max().array() + options.extent;
     spec.resolution = options.resolution;
     OccupancyGrid<S> grid(spec);
-    const RasterStats stats = grid.add(shapes);
-    check(!stats.touches_border, "StaticBodyField: model '", model.name(), "': the static shapes reach the grid border",
+    bool touches_border = grid.add(shapes).touches_border;
+    for (std::size_t m = 0; m < meshes.size(); ++m)
+      touches_border |= add_mesh(grid, meshes[m].first, meshes[m].second, MeshFill::kSolid, mesh_names[m]).touches_border;
+    check(!touches_border, "StaticBodyField: model '", model.name(), "': the static shapes reach the grid border",
           " (extent ", options.extent, " m is too small for resolution ", options.resolution, ")");
     return VoxelSdf<S>(grid);
   }
