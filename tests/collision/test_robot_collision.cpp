@@ -364,14 +364,23 @@ struct CentauroWorld {
     return VoxelSdf<double>(grid);
   }
   CentauroWorld() : env(make_env()), body(centauro(), StaticBodyOptions<double>{}) {}
+  // The report's inputs as the planner sets them up: rigid and adjacent links allowed, 1 cm
+  // padding, margins 5 cm (environment) and 1 cm (static body), each arm's first link masked out
+  // of the static-body test.
+  [[nodiscard]] SelfCollisionPairs<double> self_pairs() const {
+    return SelfCollisionPairs<double>(robot, AllowedCollisionMatrix::adjacent_and_rigid(centauro()), 0.01);
+  }
+  [[nodiscard]] CollisionFields<VoxelSdf<double>, VoxelSdf<double>> masked_fields() const {
+    auto fields = make_collision_fields(env, 0.05, body.field(), 0.01, 0.01);
+    fields.static_body_spheres = body.sphere_mask(robot);
+    return fields;
+  }
 };
 
 TEST(CollisionReport, LowerBoundPathEqualsEvaluatingEverySphere) {
   const CentauroWorld w;
-  const auto acm = AllowedCollisionMatrix::adjacent_and_rigid(centauro());
-  const SelfCollisionPairs<double> self(w.robot, acm, 0.01);
-  auto fields = make_collision_fields(w.env, 0.05, w.body.field(), 0.01, 0.01);
-  fields.static_body_spheres = w.body.sphere_mask(w.robot);
+  const SelfCollisionPairs<double> self = w.self_pairs();
+  const auto fields = w.masked_fields();
   CollisionReport<SphereRobot<double>> fast(w.robot), full(w.robot);
   full.all_distances = true;
   Rng rng(13);
@@ -411,10 +420,8 @@ TEST(CollisionReport, LowerBoundPathEqualsEvaluatingEverySphere) {
 // the activation distance, and otherwise a bound that is itself above it; penetrations never differ.
 TEST(CollisionReport, ActivationDistanceKeepsTheMinimumExactBelowIt) {
   const CentauroWorld w;
-  const auto acm = AllowedCollisionMatrix::adjacent_and_rigid(centauro());
-  const SelfCollisionPairs<double> self(w.robot, acm, 0.01);
-  auto fields = make_collision_fields(w.env, 0.05, w.body.field(), 0.01, 0.01);
-  fields.static_body_spheres = w.body.sphere_mask(w.robot);
+  const SelfCollisionPairs<double> self = w.self_pairs();
+  const auto fields = w.masked_fields();
   CollisionReport<SphereRobot<double>> fast(w.robot), full(w.robot);
   fast.activation_distance = 0.1;
   full.all_distances = true;

@@ -87,8 +87,12 @@ class StaticBodyField {
     kinematics::Data<S> data(model);
     kinematics::forward_kinematics(model, data, model.neutral_configuration());
     PrimitiveUnion<S> shapes;
-    std::vector<std::pair<kinematics::TriangleMesh<S>, Pose<S>>> meshes;
-    std::vector<std::string> mesh_names;
+    struct PosedMesh {
+      kinematics::TriangleMesh<S> mesh;
+      Pose<S> X_W_O;
+      std::string name;
+    };
+    std::vector<PosedMesh> meshes;
     AlignedBox3<S> box;  // of everything static, in the world (= root) frame
     for (const auto& e : model.collision_elements()) {
       if (!static_links[static_cast<std::size_t>(e.link)]) continue;
@@ -103,8 +107,7 @@ class StaticBodyField {
           kinematics::TriangleMesh<S> mesh = kinematics::load_collision_mesh(model, e);
           check_closed_mesh(mesh, name);
           for (Index v = 0; v < mesh.vertices.cols(); ++v) box.extend(X * Vector3<S>(mesh.vertices.col(v)));
-          meshes.emplace_back(std::move(mesh), X);
-          mesh_names.push_back(name);
+          meshes.push_back(PosedMesh{std::move(mesh), X, name});
           break;
         }
       }
@@ -118,8 +121,8 @@ class StaticBodyField {
     spec.resolution = options.resolution;
     OccupancyGrid<S> grid(spec);
     bool touches_border = grid.add(shapes).touches_border;
-    for (std::size_t m = 0; m < meshes.size(); ++m)
-      touches_border |= add_mesh(grid, meshes[m].first, meshes[m].second, MeshFill::kSolid, mesh_names[m]).touches_border;
+    for (const PosedMesh& m : meshes)
+      touches_border |= add_mesh(grid, m.mesh, m.X_W_O, MeshFill::kSolid, m.name).touches_border;
     check(!touches_border, "StaticBodyField: model '", model.name(), "': the static shapes reach the grid border",
           " (extent ", options.extent, " m is too small for resolution ", options.resolution, ")");
     return VoxelSdf<S>(grid);
