@@ -15,6 +15,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "alloc_counter.hpp"
 #include "error_message.hpp"
 
 #include "motiongen/core/plant.hpp"
@@ -261,7 +262,7 @@ class ToyPlant {
   ToyPlant(Index dof, double dt, double tau) : dof_(dof), dt_(dt), tau_(tau), q_(Eigen::VectorXd::Zero(dof)) {}
   [[nodiscard]] Index dof() const { return dof_; }
   [[nodiscard]] double dt() const { return dt_; }
-  void reset(Rng& rng, const Eigen::VectorXd& q0, PlantObservation& obs) {
+  void reset(Rng& rng, const PlantVector& q0, PlantObservation& obs) {
     check_size(q0.size(), dof_, "ToyPlant::reset: q0");
     obs.check_dof(dof_);
     for (Index i = 0; i < dof_; ++i) q_(i) = q0(i) + rng.normal(0.0, 1e-3);
@@ -271,7 +272,7 @@ class ToyPlant {
     obs.qd.setZero();
     obs.has_effort = false;
   }
-  void command(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& qd_ref, PlantObservation& obs) {
+  void command(const PlantVector& q_ref, const PlantVector& qd_ref, PlantObservation& obs) {
     check_size(q_ref.size(), dof_, "ToyPlant::command: q_ref");
     check_size(qd_ref.size(), dof_, "ToyPlant::command: qd_ref");
     obs.check_dof(dof_);
@@ -314,6 +315,15 @@ struct PlantWithWrongCommand {  // command without the observation buffer
 };
 static_assert(!Plant<PlantWithWrongCommand>);
 
+// Taking const Eigen::VectorXd& still fills the concept (a column converts, with a copy).
+struct PlantTakingVectors {
+  Index dof() const { return 1; }
+  double dt() const { return 0.05; }
+  void reset(Rng&, const Eigen::VectorXd&, PlantObservation&) {}
+  void command(const Eigen::VectorXd&, const Eigen::VectorXd&, PlantObservation&) {}
+};
+static_assert(Plant<PlantTakingVectors>);
+
 // Generic code written against the concept only.
 template <Plant P>
 double run_to(P& plant, Rng& rng, const Eigen::VectorXd& q0, const Eigen::VectorXd& goal, int steps) {
@@ -334,6 +344,34 @@ TEST(Plant, ToyPlantRunsThroughTheConcept) {
   const double err = run_to(plant, a, q0, goal, 100);
   EXPECT_LT(err, 1e-6);
   EXPECT_EQ(err, run_to(plant, b, q0, goal, 100));  // same seed, same episode
+}
+
+// A reference trajectory is a dof x T matrix: its columns reach the plant without a copy.
+TEST(Plant, MatrixColumnsPassWithoutAllocation) {
+  ToyPlant plant(3, 0.05, 0.1);
+  Rng rng(2);
+  Eigen::MatrixXd Q(3, 20), Qd = Eigen::MatrixXd::Zero(3, 20);
+  for (Index k = 0; k < Q.cols(); ++k) Q.col(k).setConstant(0.01 * static_cast<double>(k));
+  PlantObservation obs(3);
+  plant.reset(rng, Q.col(0), obs);
+  std::size_t allocations = 0;
+  {
+    test::AllocationCounter guard;
+    for (Index k = 0; k < Q.cols(); ++k) plant.command(Q.col(k), Qd.col(k), obs);
+    allocations = guard.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_NEAR(obs.t, 20 * 0.05, 1e-12);
+  EXPECT_GT(obs.q(0), 0.0);  // it followed the columns
+  EXPECT_THAT(error_message([&] { plant.command(Q.col(0).head(2), Qd.col(0), obs); }),
+              HasSubstr("ToyPlant::command: q_ref: expected size 3, got 2"));
+}
+
+// In this (Release) TU the debug tier follows NDEBUG: disabled, the condition is not evaluated.
+TEST(Assert, FollowsTheBuildType) {
+  int evaluated = 0;
+  MOTIONGEN_ASSERT((++evaluated, true), "never fails");
+  EXPECT_EQ(evaluated, kAssertsEnabled ? 1 : 0);
 }
 
 TEST(Plant, ObservationBuffersAreChecked) {

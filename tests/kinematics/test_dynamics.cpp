@@ -337,6 +337,38 @@ TEST(Dynamics, BatchedRneaMatchesSingleCalls) {
   }
 }
 
+// The inner-loop variants skip the checks only: bit for bit the checked calls' results.
+TEST(Dynamics, UncheckedVariantsGiveIdenticalResults) {
+  for (const auto& [name, model] : dynamics_models()) {
+    Data<double> a(model), b(model);
+    Rng rng(40);
+    const int n = model.nq();
+    for (int k = 0; k < 5; ++k) {
+      const Eigen::VectorXd q = random_in_limits(model, rng), qd = random_vector(n, rng, 1.0),
+                            qdd = random_vector(n, rng, 2.0);
+      Eigen::VectorXd ta(n), tb(n);
+      rnea(model, a, q, qd, qdd, ta);
+      rnea_unchecked(model, b, q, qd, qdd, tb);
+      EXPECT_EQ(ta, tb) << name;
+      Eigen::MatrixXd Ma(n, n), Mb(n, n);
+      crba(model, a, q, Ma);
+      crba_unchecked(model, b, q, Mb);
+      EXPECT_EQ(Ma, Mb) << name;
+      if (!model.has_mimic_joints()) {
+        Eigen::VectorXd qa(n), qb(n);
+        aba(model, a, q, qd, ta, qa);
+        aba_unchecked(model, b, q, qd, ta, qb);
+        EXPECT_EQ(qa, qb) << name;
+      }
+    }
+    const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd t(n);
+    test::AllocationCounter guard;
+    rnea_unchecked(model, b, z, z, z, t);
+    EXPECT_EQ(guard.count(), 0u) << name;
+  }
+}
+
 TEST(Dynamics, DoesNotAllocate) {
   for (const auto& [name, model] : dynamics_models()) {
     Data<double> data(model);
@@ -369,6 +401,15 @@ TEST(Dynamics, BadInputIsAnError) {
   EXPECT_THAT([&] { rnea(vendor, data, z, z, z, out, &w); }, testing::ThrowsMessage<Error>(HasSubstr("one external wrench per link")));
   Eigen::MatrixXd M(2, 2);
   EXPECT_THAT([&] { crba(vendor, data, z, M); }, testing::ThrowsMessage<Error>(HasSubstr("crba: M: expected 5x5, got 2x2")));
+  Eigen::MatrixXd M5(5, 5);
+  EXPECT_THAT([&] { crba(vendor, data, bad, M5); }, testing::ThrowsMessage<Error>(HasSubstr("crba: q: entry 1 is inf")));
+  // The batch validates every column once before its unchecked inner loop.
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(5, 4), T(5, 4);
+  Q(3, 2) = std::nan("");
+  EXPECT_THAT([&] { rnea_batch(vendor, data, Eigen::MatrixXd::Zero(5, 4), Q, Eigen::MatrixXd::Zero(5, 4), T); },
+              testing::ThrowsMessage<Error>(HasSubstr("rnea_batch: Qd: entry (3, 2) is nan")));
+  EXPECT_THAT([&] { nonlinear_effects(vendor, data, z, bad, out); },
+              testing::ThrowsMessage<Error>(HasSubstr("nonlinear_effects: qd: entry 1 is inf")));
 }
 
 }  // namespace

@@ -179,6 +179,45 @@ TEST(Model, ForwardKinematicsAndJacobianDoNotAllocate) {
   EXPECT_EQ(guard.count(), 0u);
 }
 
+// The inner-loop variants skip the checks only: bit for bit the checked calls' results.
+TEST(Model, UncheckedVariantsGiveIdenticalResults) {
+  const auto model = test::branching_tree();
+  const Chain arm = make_chain(model, "base", "tool_tip");
+  Data<double> a(model), b(model);
+  Rng rng(5);
+  Eigen::MatrixXd Ja(6, model.nq()), Jb(6, model.nq()), Jca(6, arm.size()), Jcb(6, arm.size());
+  Eigen::MatrixXd Q(model.nq(), 3);
+  for (int k = 0; k < 20; ++k) {
+    for (int c = 0; c < 3; ++c) Q.col(c) = random_q(model, rng);
+    forward_kinematics(model, a, Q.col(1));
+    forward_kinematics_unchecked(model, b, Q.col(1));
+    for (int f = 0; f < model.num_frames(); ++f) {
+      EXPECT_EQ(a.X_W_frame[f].R, b.X_W_frame[f].R);
+      EXPECT_EQ(a.X_W_frame[f].p, b.X_W_frame[f].p);
+      frame_jacobian(model, a, f, Ja);
+      frame_jacobian_unchecked(model, b, f, Jb);
+      EXPECT_EQ(Ja, Jb);
+    }
+    const int link = model.frame(model.frame_index("g_point")).link;
+    const Eigen::Vector3d p = a.X_W_link[link] * Eigen::Vector3d(0.1, -0.2, 0.3);
+    point_jacobian(model, a, link, p, Ja);
+    point_jacobian_unchecked(model, b, link, p, Jb);
+    EXPECT_EQ(Ja, Jb);
+    forward_kinematics(model, a, Q.col(2), arm);
+    forward_kinematics_unchecked(model, b, Q.col(2), arm);
+    EXPECT_EQ(a.X_W_frame[arm.tip_frame].R, b.X_W_frame[arm.tip_frame].R);
+    EXPECT_EQ(a.X_W_frame[arm.tip_frame].p, b.X_W_frame[arm.tip_frame].p);
+    chain_jacobian(model, a, arm, Jca);
+    chain_jacobian_unchecked(model, b, arm, Jcb);
+    EXPECT_EQ(Jca, Jcb);
+  }
+  test::AllocationCounter guard;
+  forward_kinematics_unchecked(model, b, Q.col(0));
+  forward_kinematics_unchecked(model, b, Q.col(0), arm);
+  chain_jacobian_unchecked(model, b, arm, Jcb);
+  EXPECT_EQ(guard.count(), 0u);
+}
+
 TEST(Model, BadArgumentsNameTheProblem) {
   const auto model = test::branching_tree();
   const auto other = test::planar_two_link();
@@ -194,6 +233,15 @@ TEST(Model, BadArgumentsNameTheProblem) {
   Eigen::MatrixXd J(6, 3);
   forward_kinematics(model, data, Eigen::VectorXd::Zero(4));
   EXPECT_THAT([&] { frame_jacobian(model, data, 0, J); }, testing::ThrowsMessage<Error>(HasSubstr("expected 6x4, got 6x3")));
+  EXPECT_THAT([&] { frame_jacobian(model, data, 99, J); },
+              testing::ThrowsMessage<Error>(HasSubstr("frame_jacobian: frame index 99 out of range")));
+  EXPECT_THAT([&] { point_jacobian(model, data, 1, Eigen::Vector3d::Zero(), J); },
+              testing::ThrowsMessage<Error>(HasSubstr("point_jacobian: J: expected 6x4, got 6x3")));
+  const Chain arm = make_chain(model, "base", "tool_tip");
+  EXPECT_THAT([&] { chain_jacobian(model, data, arm, J.leftCols(2)); },
+              testing::ThrowsMessage<Error>(HasSubstr("chain_jacobian: J: expected 6x3, got 6x2")));
+  EXPECT_THAT([&] { forward_kinematics(model, data, q, arm); },
+              testing::ThrowsMessage<Error>(HasSubstr("forward_kinematics: q: entry 2 is nan")));
   EXPECT_THAT([&] { (void)model.frame_index("nope"); }, testing::ThrowsMessage<Error>(HasSubstr("'nope'")));
 }
 

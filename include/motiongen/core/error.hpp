@@ -3,6 +3,14 @@
 // Checks are not asserts: they run in every build type, and their message names what is wrong
 // (both sizes, or the bad value and where it is), so that a wrong call fails at the call site
 // with a sentence a user can act on (DESIGN.md, "Conventions").
+//
+// Two tiers, as Drake has DRAKE_THROW_UNLESS beside DRAKE_ASSERT:
+//   check(...), check_size(...), ...   always on; public entry points validate their arguments.
+//   MOTIONGEN_ASSERT(cond, parts...)   debug builds only (NDEBUG not defined, or
+//                                      MOTIONGEN_ENABLE_ASSERTS defined before the first include):
+//                                      the `_unchecked` inner-loop variants of the algorithms,
+//                                      whose callers validated once outside the loop. Disabled,
+//                                      neither the condition nor the parts are evaluated.
 #pragma once
 
 #include <cmath>
@@ -70,6 +78,36 @@ void check_finite(const Eigen::DenseBase<Derived>& x, const What&... what) {
         fail(what..., ": entry (", i, ", ", j, ") is ", static_cast<double>(x(i, j)));
       }
 }
+
+namespace detail {
+
+template <class... Parts>
+[[noreturn]] void assertion_failed(const char* condition, const char* file, int line, const Parts&... parts) {
+  fail("motiongen assertion failed: ", parts..., (sizeof...(Parts) > 0 ? " " : ""), "(", condition, " at ", file, ":",
+       line, ")");
+}
+
+}  // namespace detail
+
+#if !defined(NDEBUG) || defined(MOTIONGEN_ENABLE_ASSERTS)
+/// True when MOTIONGEN_ASSERT is active in this translation unit.
+constexpr bool kAssertsEnabled = true;  // internal linkage: may differ between TUs
+/// Debug-build check of an invariant the caller has already validated: throws Error naming the
+/// condition, file and line after the streamed parts, e.g.
+/// `MOTIONGEN_ASSERT(q.size() == model.nq(), "forward_kinematics_unchecked: q has size ", q.size())`.
+#define MOTIONGEN_ASSERT(condition, ...)                                                          \
+  do {                                                                                            \
+    if (!(condition))                                                                             \
+      ::motiongen::detail::assertion_failed(#condition, __FILE__, __LINE__ __VA_OPT__(, ) __VA_ARGS__); \
+  } while (false)
+#else
+constexpr bool kAssertsEnabled = false;
+// The condition stays in an unevaluated operand, so variables used only by it are not "unused".
+#define MOTIONGEN_ASSERT(condition, ...)                \
+  do {                                                  \
+    static_cast<void>(sizeof((condition) ? 1 : 0));    \
+  } while (false)
+#endif
 
 /// Checks a scalar: "<what> must be positive and finite, got -1".
 template <class S>

@@ -42,11 +42,16 @@ struct PlantObservation {
   }
 };
 
+/// How a plant receives joint vectors: any contiguous double column (an Eigen::VectorXd, a
+/// column of a dof x T reference matrix, a segment) binds without a copy. A plant that takes
+/// `const Eigen::VectorXd&` instead still satisfies the concept, but then every call with a
+/// column converts it into a temporary vector: an allocation per control step.
+using PlantVector = Eigen::Ref<const Eigen::VectorXd>;
+
 /// A joint-reference-tracking system stepped at a fixed period.
 template <class P>
-concept Plant = requires(P& plant, const P& const_plant, Rng& rng, const Eigen::VectorXd& q0,
-                         const Eigen::VectorXd& q_ref, const Eigen::VectorXd& qd_ref,
-                         PlantObservation& observed) {
+concept Plant = requires(P& plant, const P& const_plant, Rng& rng, const PlantVector& q0,
+                         const PlantVector& q_ref, const PlantVector& qd_ref, PlantObservation& observed) {
   // Number of joints: the size of q0, q_ref, qd_ref and of every buffer in the observation.
   { const_plant.dof() } -> std::convertible_to<Index>;
   // Control period in seconds: each command() advances the plant's time by exactly dt().

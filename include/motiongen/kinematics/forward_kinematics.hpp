@@ -64,7 +64,7 @@ inline void update_link(const KinematicStep<S>& st, int i, Data<S>& data) {
 // Pose of frame f from its link's pose.
 template <class S>
 inline void update_frame(const Model<S>& model, int f, Data<S>& data) {
-  const Frame<S>& fr = model.frame(f);
+  const Frame<S>& fr = model.frames()[static_cast<std::size_t>(f)];
   const Pose<S>& X_W_l = data.X_W_link[static_cast<std::size_t>(fr.link)];
   Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(f)];
   X.R.noalias() = X_W_l.R * fr.placement.R;
@@ -72,21 +72,62 @@ inline void update_frame(const Model<S>& model, int f, Data<S>& data) {
   X.p += X_W_l.p;
 }
 
+// The sweep over every link and frame at data.q.
+template <class S>
+void fk_sweep(const Model<S>& model, Data<S>& data) {
+  const int n = model.num_links();
+  data.X_W_link[0] = Pose<S>{};
+  data.axis_W[0].setZero();
+  for (int i = 1; i < n; ++i) update_link(model.steps()[static_cast<std::size_t>(i)], i, data);
+  for (int f = 0; f < n; ++f) data.X_W_frame[static_cast<std::size_t>(f)] = data.X_W_link[static_cast<std::size_t>(f)];
+  for (int f = n; f < model.num_frames(); ++f) update_frame(model, f, data);
+}
+
+// The sweep along one chain at data.q.
+template <class S>
+void fk_chain_sweep(const Model<S>& model, Data<S>& data, const Chain& chain) {
+  data.X_W_link[0] = Pose<S>{};
+  data.axis_W[0].setZero();
+  for (std::size_t k = 1; k < chain.path.size(); ++k)
+    update_link(model.steps()[static_cast<std::size_t>(chain.path[k])], chain.path[k], data);
+  update_frame(model, chain.tip_frame, data);
+}
+
+// What the checked entry points validate, as debug-build assertions for the unchecked ones.
+template <class S, class Derived>
+void assert_fk_arguments([[maybe_unused]] const Model<S>& model, [[maybe_unused]] const Data<S>& data,
+                         [[maybe_unused]] const Eigen::MatrixBase<Derived>& q) {
+  MOTIONGEN_ASSERT(data.nq == model.nq() && static_cast<int>(data.X_W_link.size()) == model.num_links() &&
+                       static_cast<int>(data.X_W_frame.size()) == model.num_frames(),
+                   "forward_kinematics_unchecked: Data was made for another model than '", model.name(), "'");
+  MOTIONGEN_ASSERT(q.size() == model.nq(), "forward_kinematics_unchecked: q has size ", q.size(), ", expected ",
+                   model.nq());
+  MOTIONGEN_ASSERT(q.allFinite(), "forward_kinematics_unchecked: q is not finite");
+}
+
 }  // namespace detail
 
 /// Computes the pose of every link and frame at configuration q (size nq). Allocation-free.
+/// Throws Error on a Data made for another model, a wrong size of q or a non-finite entry.
 template <class S, class Derived>
 void forward_kinematics(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<Derived>& q) {
   check_data(model, data, "forward_kinematics");
   check_size(q.size(), model.nq(), "forward_kinematics: q");
   data.q = q;
   check_finite(data.q, "forward_kinematics: q");
-  const int n = model.num_links();
-  data.X_W_link[0] = Pose<S>{};
-  data.axis_W[0].setZero();
-  for (int i = 1; i < n; ++i) detail::update_link(model.steps()[static_cast<std::size_t>(i)], i, data);
-  for (int f = 0; f < n; ++f) data.X_W_frame[static_cast<std::size_t>(f)] = data.X_W_link[static_cast<std::size_t>(f)];
-  for (int f = n; f < model.num_frames(); ++f) detail::update_frame(model, f, data);
+  detail::fk_sweep(model, data);
+}
+
+/// forward_kinematics without the argument checks, for inner loops (a planner's rollouts, an RL
+/// step, IK iterations) whose caller validated Data, the size of q and its finiteness once
+/// outside the loop. In a debug build (MOTIONGEN_ASSERT) the same conditions are asserted; in a
+/// release build a wrong argument is undefined behaviour. Results are identical to the checked
+/// call's.
+template <class S, class Derived>
+void forward_kinematics_unchecked(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<Derived>& q) {
+  detail::assert_fk_arguments(model, data, q);
+  data.q = q;
+  detail::fk_sweep(model, data);
 }
 
 /// FK along one chain only: the links from the root to the chain's tip and the tip frame (other
@@ -98,11 +139,18 @@ void forward_kinematics(const Model<S>& model, Data<S>& data, const Eigen::Matri
   check_size(static_cast<Eigen::Index>(chain.column_of.size()), model.nq(), "forward_kinematics: chain (made for another model)");
   data.q = q;
   check_finite(data.q, "forward_kinematics: q");
-  data.X_W_link[0] = Pose<S>{};
-  data.axis_W[0].setZero();
-  for (std::size_t k = 1; k < chain.path.size(); ++k)
-    detail::update_link(model.steps()[static_cast<std::size_t>(chain.path[k])], chain.path[k], data);
-  detail::update_frame(model, chain.tip_frame, data);
+  detail::fk_chain_sweep(model, data, chain);
+}
+
+/// The chain FK without the argument checks (see forward_kinematics_unchecked above).
+template <class S, class Derived>
+void forward_kinematics_unchecked(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<Derived>& q,
+                                  const Chain& chain) {
+  detail::assert_fk_arguments(model, data, q);
+  MOTIONGEN_ASSERT(static_cast<int>(chain.column_of.size()) == model.nq(),
+                   "forward_kinematics_unchecked: chain made for another model");
+  data.q = q;
+  detail::fk_chain_sweep(model, data, chain);
 }
 
 /// Pose of frame f from the last forward_kinematics call.

@@ -280,7 +280,7 @@ void step_direction(const Model<S>& model, const Data<S>& data, const Chain& cha
   const int n = chain.size();
   const Vector6<S> ew = weighted_clamped_error(e, target, o);
   auto J = ws.J.leftCols(n);
-  chain_jacobian(model, data, chain, J);
+  chain_jacobian_unchecked(model, data, chain, J);  // arguments validated by the entry point
   J.template topRows<3>() *= target.position_weight;
   J.template bottomRows<3>() *= target.orientation_weight;
   auto dq = ws.dq.head(n);
@@ -339,6 +339,8 @@ void draw_restart(const Model<S>& model, const Chain& chain, Rng& rng, IkWorkspa
 template <class S, class DQ>
 Vector6<S> ik_step_direction(const Model<S>& model, const Data<S>& data, const Chain& chain, const IkTarget<S>& target,
                              const Eigen::MatrixBase<DQ>& q, const IkOptions<S>& o, IkWorkspace<S>& ws) {
+  detail::check_ik_arguments(model, data, chain, target, o, ws, "ik_step_direction");
+  check_size(q.size(), model.nq(), "ik_step_direction: q");
   const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
   const Vector6<S> e = pose_error(target.p, target.R, X.p, X.R);
   ws.dq.setZero();
@@ -357,7 +359,9 @@ int sdls_step(const Model<S>& model, Data<S>& data, const Chain& chain, const Ik
   detail::check_ik_arguments(model, data, chain, target, options, ws, "sdls_step");
   check_size(q.size(), model.nq(), "sdls_step: q");
   forward_kinematics(model, data, q, chain);
-  ik_step_direction(model, data, chain, target, q, options, ws);
+  const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
+  ws.dq.setZero();
+  detail::step_direction(model, data, chain, target, pose_error(target.p, target.R, X.p, X.R), q, options, ws);
   return detail::apply_step(chain, ws, q);
 }
 
@@ -386,7 +390,8 @@ void sdls_solve(const Model<S>& model, Data<S>& data, const Chain& chain, const 
   int attempt_best_iter = 0, attempt_iter = 0;
   ws.dq.setZero();
   for (int it = 0;; ++it) {
-    forward_kinematics(model, data, ws.q, chain);
+    // Validated above; ws.q stays finite and sized (steps are finite, projections keep it so).
+    forward_kinematics_unchecked(model, data, ws.q, chain);
     const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
     const Vector6<S> e = pose_error(target.p, target.R, X.p, X.R);
     const S norm = detail::weighted_error_norm(e, target);

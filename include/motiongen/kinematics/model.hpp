@@ -229,6 +229,8 @@ class Model {
       if (frames_[f].name == name) return f;
     fail("model '", name_, "': no frame named '", name, "' (links are frames too)");
   }
+  /// Every frame (links first, then the named extra frames), unchecked access for hot loops.
+  const std::vector<Frame<S>>& frames() const { return frames_; }
   bool has_frame(const std::string& name) const {
     for (const auto& f : frames_)
       if (f.name == name) return true;
