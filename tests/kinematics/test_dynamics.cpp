@@ -337,6 +337,71 @@ TEST(Dynamics, BatchedRneaMatchesSingleCalls) {
   }
 }
 
+// Armature is a choice: without it CRBA gives the rigid-link mass matrix, and the two differ by
+// exactly armature_diagonal (added last, so every other entry is bit for bit the same).
+TEST(Dynamics, CrbaWithAndWithoutArmatureDifferByTheArmatureDiagonal) {
+  const DynamicsOptions rigid{.armature = false};
+  for (auto [name, model] : dynamics_models()) {
+    // The tree has no armature of its own: give it some, on a mimic joint too (m² folds in).
+    if (name == "tree") model = ModelBuilder<double>(model).set_armature("ja", 0.02).set_armature("je", 0.03).build();
+    Data<double> data(model);
+    Rng rng(43);
+    const int n = model.nq();
+    const Eigen::VectorXd B = armature_diagonal(model);
+    ASSERT_GT(B.maxCoeff(), 0.0) << name;  // every model here has armature somewhere
+    for (int k = 0; k < 5; ++k) {
+      const Eigen::VectorXd q = random_in_limits(model, rng);
+      Eigen::MatrixXd M(n, n), M_rigid(n, n);
+      crba(model, data, q, M);
+      crba(model, data, q, M_rigid, rigid);
+      Eigen::MatrixXd off = M - M_rigid;
+      EXPECT_LT((off.diagonal() - B).cwiseAbs().maxCoeff(), 1e-14 * std::max(1.0, M.diagonal().maxCoeff())) << name;
+      off.diagonal().setZero();
+      EXPECT_EQ(off, Eigen::MatrixXd::Zero(n, n)) << name;
+      EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(M_rigid).info(), Eigen::Success) << name;
+    }
+  }
+}
+
+// Under both choices RNEA, CRBA, ABA / forward dynamics and the kinetic energy describe one system:
+// τ(q̈) − τ(0) = M q̈, forward dynamics inverts RNEA, and the choices differ by B q̈ and ½ q̇ᵀ B q̇.
+TEST(Dynamics, ArmatureChoiceIsConsistentAcrossAlgorithms) {
+  for (auto [name, model] : dynamics_models()) {
+    if (name == "tree") model = ModelBuilder<double>(model).set_armature("ja", 0.02).set_armature("je", 0.03).build();
+    Data<double> data(model);
+    Rng rng(44);
+    const int n = model.nq();
+    const Eigen::VectorXd B = armature_diagonal(model);
+    for (bool armature : {true, false}) {
+      SCOPED_TRACE(name + (armature ? " with armature" : " without armature"));
+      const DynamicsOptions opt{.armature = armature};
+      for (int k = 0; k < 10; ++k) {
+        const Eigen::VectorXd q = random_in_limits(model, rng), qd = random_vector(n, rng, 1.5),
+                              qdd = random_vector(n, rng, 3.0), zero = Eigen::VectorXd::Zero(n);
+        Eigen::VectorXd tau(n), h(n), qdd2(n);
+        Eigen::MatrixXd M(n, n);
+        rnea(model, data, q, qd, qdd, tau, nullptr, opt);
+        rnea(model, data, q, qd, zero, h, nullptr, opt);
+        crba(model, data, q, M, opt);
+        EXPECT_LT((tau - h - M * qdd).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, tau.cwiseAbs().maxCoeff()));
+        forward_dynamics(model, data, q, qd, tau, qdd2, nullptr, opt);
+        EXPECT_LT((qdd2 - qdd).cwiseAbs().maxCoeff(), 1e-8);
+        if (!model.has_mimic_joints()) {
+          aba(model, data, q, qd, tau, qdd2, nullptr, opt);
+          EXPECT_LT((qdd2 - qdd).cwiseAbs().maxCoeff(), 1e-8);
+        }
+        if (!armature) {
+          Eigen::VectorXd tau_arm(n);
+          rnea(model, data, q, qd, qdd, tau_arm);
+          EXPECT_LT((tau_arm - tau - B.cwiseProduct(qdd)).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, tau.cwiseAbs().maxCoeff()));
+          EXPECT_NEAR(kinetic_energy(model, data, q, qd) - kinetic_energy(model, data, q, qd, opt),
+                      0.5 * qd.dot(B.cwiseProduct(qd)), 1e-12);
+        }
+      }
+    }
+  }
+}
+
 // The inner-loop variants skip the checks only: bit for bit the checked calls' results.
 TEST(Dynamics, UncheckedVariantsGiveIdenticalResults) {
   for (const auto& [name, model] : dynamics_models()) {

@@ -278,8 +278,10 @@ void aba_core(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DA>&
     data.p_articulated[i] = cross_force(data.V[i], Vector6<S>(data.I_spatial[i] * data.V[i]));
     if (f_ext != nullptr) {
       const Vector6<S>& w = (*f_ext)[static_cast<std::size_t>(i)];
-      Vector6<S> F;  // [f; n about the link origin] -> [n about the world origin; f]
-      F << w.template tail<3>() + data.X_W_link[i].p.cross(w.template head<3>()), w.template head<3>();
+      // [f; n about the link origin] -> [n about the world origin; f]
+      const Vector3<S> n_O = w.template tail<3>() + data.X_W_link[i].p.cross(w.template head<3>());
+      Vector6<S> F;
+      F << n_O, w.template head<3>();
       data.p_articulated[i] -= F;
     }
   }

@@ -46,6 +46,11 @@ struct Inertia {
   S mass = S(0);
   Vector3<S> com = Vector3<S>::Zero();
   Matrix3<S> inertia = Matrix3<S>::Zero();
+
+  template <class T>
+  Inertia<T> cast() const {
+    return Inertia<T>{static_cast<T>(mass), com.template cast<T>(), inertia.template cast<T>()};
+  }
 };
 
 /// Limits of one joint. Unknown or unbounded entries are +infinity (lower: -infinity); URDF has
@@ -57,15 +62,31 @@ struct JointLimits {
   S velocity = std::numeric_limits<S>::infinity();
   S effort = std::numeric_limits<S>::infinity();
   S acceleration = std::numeric_limits<S>::infinity();
+
+  template <class T>
+  JointLimits<T> cast() const {
+    return JointLimits<T>{static_cast<T>(lower), static_cast<T>(upper), static_cast<T>(velocity),
+                          static_cast<T>(effort), static_cast<T>(acceleration)};
+  }
 };
 
-/// Viscous damping (N·m·s/rad) and Coulomb friction (N·m) as URDF's <dynamics>, plus rotor
-/// inertia (armature, kg·m²) which URDF cannot express.
+/// Viscous damping (N·m·s/rad) and Coulomb friction (N·m) as URDF's <dynamics>, plus what URDF
+/// cannot express: rotor inertia (armature, kg·m², reflected to the joint side) and the
+/// stiffness of an elastic transmission between motor and link (N·m/rad, 0 = rigid). The rigid
+/// algorithms (dynamics.hpp) never read the stiffness; a flexible-joint plant does, with the
+/// armature as its motor inertia (DynamicsOptions::armature = false keeps it out of M).
 template <class S = double>
 struct JointDynamics {
   S damping = S(0);
   S friction = S(0);
   S armature = S(0);
+  S stiffness = S(0);
+
+  template <class T>
+  JointDynamics<T> cast() const {
+    return JointDynamics<T>{static_cast<T>(damping), static_cast<T>(friction), static_cast<T>(armature),
+                            static_cast<T>(stiffness)};
+  }
 };
 
 /// q_this = multiplier * q_driver + offset.
@@ -74,6 +95,11 @@ struct Mimic {
   std::string driver;
   S multiplier = S(1);
   S offset = S(0);
+
+  template <class T>
+  Mimic<T> cast() const {
+    return Mimic<T>{driver, static_cast<T>(multiplier), static_cast<T>(offset)};
+  }
 };
 
 /// The joint between a link and its parent, as given (before folding mimics).
@@ -86,6 +112,19 @@ struct Joint {
   JointLimits<S> limits;
   JointDynamics<S> dynamics;
   std::optional<Mimic<S>> mimic;
+
+  template <class T>
+  Joint<T> cast() const {
+    Joint<T> j;
+    j.name = name;
+    j.type = type;
+    j.origin = origin.template cast<T>();
+    j.axis = axis.template cast<T>();
+    j.limits = limits.template cast<T>();
+    j.dynamics = dynamics.template cast<T>();
+    if (mimic) j.mimic = mimic->template cast<T>();
+    return j;
+  }
 };
 
 enum class ShapeType { kSphere, kBox, kCylinder, kMesh };
@@ -114,6 +153,11 @@ struct CollisionElement {
   std::string mesh_uri;
 
   S radius() const { return size.x(); }
+
+  template <class T>
+  CollisionElement<T> cast() const {
+    return CollisionElement<T>{name, link, type, size.template cast<T>(), origin.template cast<T>(), mesh_uri};
+  }
 };
 
 /// A named frame rigidly attached to a link. Every link is also a frame (same index, identity).
@@ -122,6 +166,11 @@ struct Frame {
   std::string name;
   int link = 0;
   Pose<S> placement;  // X_link_frame
+
+  template <class T>
+  Frame<T> cast() const {
+    return Frame<T>{name, link, placement.template cast<T>()};
+  }
 };
 
 /// One link's share of the FK sweep, stored contiguously for the hot loops (FK, Jacobians,
@@ -136,6 +185,21 @@ struct KinematicStep {
   int q_index = -1;    // -1: fixed
   int axis_kind = 3;   // 0/1/2: +x/+y/+z, 3: general
   bool prismatic = false;
+
+  template <class T>
+  KinematicStep<T> cast() const {
+    KinematicStep<T> st;
+    st.R_origin = R_origin.template cast<T>();
+    st.p_origin = p_origin.template cast<T>();
+    st.axis = axis.template cast<T>();
+    st.multiplier = static_cast<T>(multiplier);
+    st.offset = static_cast<T>(offset);
+    st.parent = parent;
+    st.q_index = q_index;
+    st.axis_kind = axis_kind;
+    st.prismatic = prismatic;
+    return st;
+  }
 };
 
 template <class S = double>
@@ -208,6 +272,12 @@ class Model {
   VectorX<S> velocity_limits() const { return limit_vector(&JointLimits<S>::velocity); }
   VectorX<S> effort_limits() const { return limit_vector(&JointLimits<S>::effort); }
   VectorX<S> acceleration_limits() const { return limit_vector(&JointLimits<S>::acceleration); }
+  /// Transmission stiffness of each independent joint (N·m/rad; 0 = rigid), as a vector over q.
+  VectorX<S> joint_stiffness() const {
+    VectorX<S> k(nq());
+    for (int i = 0; i < nq(); ++i) k(i) = joints_[q_links_[i]].dynamics.stiffness;
+    return k;
+  }
   /// Middle of each joint's range (0 for unbounded joints).
   VectorX<S> neutral_configuration() const {
     VectorX<S> q(nq());
@@ -266,8 +336,42 @@ class Model {
   /// Per-link data of the FK sweep, in link order (index 0 is the root).
   const std::vector<KinematicStep<S>>& steps() const { return steps_; }
 
+  /// The same model in scalar T (as Pinocchio's Model::cast): every number converted — joint
+  /// placements, axes, limits, dynamics (damping, friction, armature, stiffness), mimic
+  /// coefficients, inertials, frames, collision elements, gravity and the FK steps; names,
+  /// topology, q layout and file search paths kept. E.g. a Model<float> from load_urdf_file's
+  /// Model<double> for float FK and dynamics.
+  template <class T>
+  Model<T> cast() const {
+    Model<T> m;
+    m.name_ = name_;
+    m.link_names_ = link_names_;
+    m.parent_ = parent_;
+    m.joints_.reserve(joints_.size());
+    for (const auto& j : joints_) m.joints_.push_back(j.template cast<T>());
+    m.inertias_.reserve(inertias_.size());
+    for (const auto& in : inertias_) m.inertias_.push_back(in.template cast<T>());
+    m.q_index_ = q_index_;
+    for (S x : multiplier_) m.multiplier_.push_back(static_cast<T>(x));
+    for (S x : offset_) m.offset_.push_back(static_cast<T>(x));
+    m.axis_kind_ = axis_kind_;
+    m.q_links_ = q_links_;
+    m.frames_.reserve(frames_.size());
+    for (const auto& f : frames_) m.frames_.push_back(f.template cast<T>());
+    m.steps_.reserve(steps_.size());
+    for (const auto& st : steps_) m.steps_.push_back(st.template cast<T>());
+    m.collisions_.reserve(collisions_.size());
+    for (const auto& c : collisions_) m.collisions_.push_back(c.template cast<T>());
+    m.source_directory_ = source_directory_;
+    m.package_paths_ = package_paths_;
+    m.gravity_ = gravity_.template cast<T>();
+    return m;
+  }
+
  private:
   friend class ModelBuilder<S>;
+  template <class>
+  friend class Model;
 
   int checked_link(int link) const {
     check(link >= 0 && link < num_links(), "model '", name_, "': link index ", link,

@@ -3,9 +3,9 @@
 // inertials, joints locked into a reduced model, extra named frames, acceleration limits.
 //
 // build() validates the whole description and names what is wrong: duplicate names, unknown
-// parents or children, several roots, cycles, zero axes, mimic joints whose driver is missing,
-// fixed or itself part of a mimic cycle. Mimic chains are folded into the independent driver
-// (q_c = m_c (m_b q_a + o_b) + o_c).
+// parents or children, several roots, cycles, zero axes, negative or non-finite joint dynamics,
+// mimic joints whose driver is missing, fixed or itself part of a mimic cycle. Mimic chains are
+// folded into the independent driver (q_c = m_c (m_b q_a + o_b) + o_c).
 #pragma once
 
 #include <algorithm>
@@ -109,10 +109,23 @@ class ModelBuilder {
     return *this;
   }
 
+  /// Rotor inertia reflected to the joint (kg·m², or kg for a prismatic joint).
   ModelBuilder& set_armature(const std::string& joint_name, S value) {
     check(value >= S(0) && std::isfinite(value), "model '", name_, "': armature of joint '", joint_name,
           "' must be >= 0, got ", value);
     joint_spec(joint_name).joint.dynamics.armature = value;
+    return *this;
+  }
+
+  /// Stiffness of the joint's elastic transmission (N·m/rad, or N/m for a prismatic joint), for
+  /// a flexible-joint plant; 0 (the default) is a rigid joint.
+  ModelBuilder& set_stiffness(const std::string& joint_name, S value) {
+    check(value >= S(0) && std::isfinite(value), "model '", name_, "': stiffness of joint '", joint_name,
+          "' must be >= 0 and finite, got ", value);
+    auto& j = joint_spec(joint_name).joint;
+    check(j.type != JointType::kFixed, "model '", name_, "': joint '", joint_name,
+          "' is fixed and cannot have a stiffness");
+    j.dynamics.stiffness = value;
     return *this;
   }
 
@@ -261,6 +274,11 @@ Model<S> ModelBuilder<S>::build() const {
       check_finite(js.joint.axis, "joint '" + js.joint.name + "' axis");
       check(js.joint.axis.norm() > S(1e-12), "model '", m, "': joint '", js.joint.name, "' has a zero axis");
     }
+    const JointDynamics<S>& dyn = js.joint.dynamics;
+    for (const auto& [value, what] : {std::pair{dyn.damping, "damping"}, std::pair{dyn.friction, "Coulomb friction"},
+                                      std::pair{dyn.armature, "armature"}, std::pair{dyn.stiffness, "stiffness"}})
+      check(value >= S(0) && std::isfinite(value), "model '", m, "': joint '", js.joint.name, "' has ", what, " ",
+            value, "; it must be >= 0 and finite");
     if (js.joint.type == JointType::kRevolute || js.joint.type == JointType::kPrismatic)
       check(js.joint.limits.lower <= js.joint.limits.upper, "model '", m, "': joint '", js.joint.name,
             "' has lower limit ", js.joint.limits.lower, " above upper limit ", js.joint.limits.upper);
