@@ -1,5 +1,5 @@
 // Kinematics and dynamics kernels: motiongen beside KDL (Debian's orocos-kdl) on the same
-// chains, same run — FK, Jacobian, RNEA (KDL: ChainIdSolver_RNE), and motiongen's ABA, CRBA and
+// chains, same run — FK (checked, and the unchecked inner-loop variant), Jacobian, RNEA (KDL: ChainIdSolver_RNE), and motiongen's ABA, CRBA and
 // gravity torques.
 //
 // Fixture-style: models and solvers are built once; inputs come from a seeded pool of 256 random
@@ -114,6 +114,17 @@ void BM_motiongen_FK(benchmark::State& st) {
   std::size_t k = 0;
   for (auto _ : st) {
     forward_kinematics(f.arm, f.data, f.pool[k++ & 255]);
+    benchmark::DoNotOptimize(f.data.X_W_frame.back().p.data());
+  }
+  st.SetLabel(arm_cases()[static_cast<std::size_t>(st.range(0))].label);
+}
+
+// The inner-loop variant: the same sweep without the argument checks (asserted in debug builds).
+void BM_motiongen_FK_unchecked(benchmark::State& st) {
+  auto& f = fixture(static_cast<int>(st.range(0)));
+  std::size_t k = 0;
+  for (auto _ : st) {
+    forward_kinematics_unchecked(f.arm, f.data, f.pool[k++ & 255]);
     benchmark::DoNotOptimize(f.data.X_W_frame.back().p.data());
   }
   st.SetLabel(arm_cases()[static_cast<std::size_t>(st.range(0))].label);
@@ -257,6 +268,7 @@ void arms(benchmark::internal::Benchmark* b) {
 }  // namespace
 
 BENCHMARK(BM_motiongen_FK)->Apply(arms);
+BENCHMARK(BM_motiongen_FK_unchecked)->Apply(arms);
 BENCHMARK(BM_KDL_FK)->Apply(arms);
 BENCHMARK(BM_motiongen_FK_Jacobian)->Apply(arms);
 BENCHMARK(BM_KDL_Jacobian)->Apply(arms);

@@ -137,12 +137,13 @@ int main(int argc, char** argv) {
       opt.seed = seed;
       opt.tolerance = kTolerance;
       IkResult<double> res(model);
+      IkWorkspace<double> ws(model);
       std::vector<double> times;
       int solved = 0;
       double iterations = 0;
       for (const auto& X : targets) {
         const auto t0 = Clock::now();
-        sdls_solve(model, data, chain, IkTarget<double>::from_pose(X), mid, opt, res);
+        solve_ik(model, data, chain, IkTarget<double>::from_pose(X), mid, opt, ws, res);
         times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         solved += reaches(model, check, chain, X, res.q);
         iterations += res.iterations;

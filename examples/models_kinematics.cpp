@@ -125,7 +125,7 @@ struct RobotResult {
 };
 
 // TRAC-IK protocol on one arm: targets = FK of uniform in-limit configurations, seed midway between
-// the limits, 1e-5 per component, a 5 ms budget, sdls_solve's default method (Levenberg-Marquardt;
+// the limits, 1e-5 per component, a 5 ms budget, solve_ik's default method (Levenberg-Marquardt;
 // the paper's SDLS is IkMethod::kSdls, compared in benchmarks/bench_kinematics_ik_protocol) with
 // seeded restarts; success re-checked by FK and the limits.
 IkRow measure_ik(const Model<double>& model, const Chain& chain, const std::string& arm, int n, std::uint64_t seed) {
@@ -137,6 +137,7 @@ IkRow measure_ik(const Model<double>& model, const Chain& chain, const std::stri
   opt.time_budget_s = 0.005;
   opt.seed = seed;
   IkResult<double> res(model);
+  IkWorkspace<double> ws(model);
   Rng rng(seed + 1000);
   std::vector<double> times;
   IkRow row;
@@ -149,7 +150,7 @@ IkRow measure_ik(const Model<double>& model, const Chain& chain, const std::stri
     forward_kinematics(model, check, q, chain);
     const Pose<double> X = check.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
     const auto t0 = std::chrono::steady_clock::now();
-    sdls_solve(model, data, chain, IkTarget<double>::from_pose(X), mid, opt, res);
+    solve_ik(model, data, chain, IkTarget<double>::from_pose(X), mid, opt, ws, res);
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     iterations += res.iterations;
     forward_kinematics(model, check, res.q, chain);
@@ -337,7 +338,7 @@ int main(int argc, char** argv) {
     std::cout << "\n## Inverse kinematics, TRAC-IK protocol (" << n_ik
               << " random reachable poses, 1e-5 per component, 5 ms budget, seed midway between the limits; "
               << to_string(IkOptions<double>{}.method)
-              << " (sdls_solve's default) with seeded restarts)\n\n| robot | arm | solve rate | mean time (ms) | median time (ms) | mean iterations |\n"
+              << " (solve_ik's default) with seeded restarts)\n\n| robot | arm | solve rate | mean time (ms) | median time (ms) | mean iterations |\n"
                  "|---|---|---|---|---|---|\n";
     std::ofstream ik_csv(opt.out / "ik.csv");
     ik_csv << "robot,arm,targets,solved,solve_rate,mean_time_ms,median_time_ms,mean_iterations\n";

@@ -78,6 +78,7 @@ TEST_P(IkArms, SolvesAtLeast99PercentOfRandomReachableTargets) {
   opt.max_iterations = 3000;
   opt.seed = 5;
   IkResult<double> res(m);
+  IkWorkspace<double> ws(m);
   Rng rng(31);
   int solved = 0, claimed = 0;
   const int n = 1000;
@@ -86,7 +87,7 @@ TEST_P(IkArms, SolvesAtLeast99PercentOfRandomReachableTargets) {
     const Eigen::VectorXd q_goal = random_chain_q(m, chain, mid, rng);
     forward_kinematics(m, check_data, q_goal);
     const auto target = IkTarget<double>::from_pose(check_data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)]);
-    sdls_solve(m, data, chain, target, mid, opt, res);
+    solve_ik(m, data, chain, target, mid, opt, ws, res);
     claimed += res.converged;
     const bool ok = solves(m, check_data, chain, target, res.q, 1e-5);
     solved += ok;
@@ -105,6 +106,7 @@ TEST_P(IkArms, WarmStartFromANearbySeedConvergesInAFewIterations) {
   Data<double> data(m), check_data(m);
   const Chain chain = make_chain(m, arm().base, arm().tip);
   IkResult<double> res(m);
+  IkWorkspace<double> ws(m);
   IkOptions<double> opt;  // restarts = 0: deterministic in the seed
   opt.method = method();
   Rng rng(32);
@@ -117,7 +119,7 @@ TEST_P(IkArms, WarmStartFromANearbySeedConvergesInAFewIterations) {
     const auto target = IkTarget<double>::from_pose(check_data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)]);
     Eigen::VectorXd seed = q_goal;
     for (int i : chain.q_indices) seed(i) += rng.uniform(-0.02, 0.02);
-    sdls_solve(m, data, chain, target, seed, opt, res);
+    solve_ik(m, data, chain, target, seed, opt, ws, res);
     EXPECT_TRUE(res.converged);
     EXPECT_TRUE(solves(m, check_data, chain, target, res.q, 1e-5));
     iterations.push_back(res.iterations);
@@ -143,6 +145,7 @@ TEST_P(IkArms, ProtocolMeanIterationsStayLow) {
   opt.max_iterations = 5000;
   opt.seed = 1;
   IkResult<double> res(m);
+  IkWorkspace<double> ws(m);
   Rng rng(37);
   const int n = 300;
   long iterations = 0;
@@ -150,7 +153,7 @@ TEST_P(IkArms, ProtocolMeanIterationsStayLow) {
   for (int k = 0; k < n; ++k) {
     forward_kinematics(m, check_data, random_chain_q(m, chain, mid, rng));
     const auto target = IkTarget<double>::from_pose(check_data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)]);
-    sdls_solve(m, data, chain, target, mid, opt, res);
+    solve_ik(m, data, chain, target, mid, opt, ws, res);
     iterations += res.iterations;
     solved += solves(m, check_data, chain, target, res.q, 1e-5);
   }
@@ -189,7 +192,8 @@ TEST(Ik, UnreachableTargetReturnsTheBestConfigurationAndSaysSo) {
     opt.method = method;
     opt.max_iterations = 200;
     IkResult<double> res(m);
-    sdls_solve(m, data, chain, t, seed, opt, res);
+    IkWorkspace<double> ws(m);
+    solve_ik(m, data, chain, t, seed, opt, ws, res);
     EXPECT_FALSE(res.converged);
     EXPECT_NE(res.status, IkStatus::kConverged);
     EXPECT_LT(res.position_error, 3.0);  // it moved towards the target
@@ -220,8 +224,9 @@ TEST(Ik, IsDeterministicWithoutRestartsAndSeededWithThem) {
       opt.restarts = restarts;
       opt.seed = 9;
       IkResult<double> a(m), b(m);
-      sdls_solve(m, data, chain, t, m.neutral_configuration(), opt, a);
-      sdls_solve(m, data, chain, t, m.neutral_configuration(), opt, b);
+      IkWorkspace<double> ws(m);
+      solve_ik(m, data, chain, t, m.neutral_configuration(), opt, ws, a);
+      solve_ik(m, data, chain, t, m.neutral_configuration(), opt, ws, b);
       EXPECT_EQ(a.q, b.q) << to_string(method);
       EXPECT_EQ(a.iterations, b.iterations) << to_string(method);
     }
@@ -242,13 +247,14 @@ TEST(Ik, StepReducesTheErrorAndVariantsConvergeFromNearby) {
     opt.method = method;
     opt.max_iterations = 2000;
     IkResult<double> res(m);
+    IkWorkspace<double> ws(m);
     Eigen::VectorXd q = m.neutral_configuration();
     forward_kinematics(m, data, q);
     const double e0 = (t.p - data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)].p).norm();
-    sdls_step(m, data, chain, t, q, opt, res);
+    ik_step(m, data, chain, t, q, opt, ws);
     forward_kinematics(m, data, q);
     EXPECT_LT((t.p - data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)].p).norm(), e0) << to_string(method);
-    sdls_solve(m, data, chain, t, m.neutral_configuration(), opt, res);
+    solve_ik(m, data, chain, t, m.neutral_configuration(), opt, ws, res);
     EXPECT_TRUE(res.converged) << to_string(method) << ": " << to_string(res.status) << " after " << res.iterations;
   }
 }
@@ -284,9 +290,10 @@ TEST(Ik, DampedStepsMatchAnIndependentSvd) {
     }
     ASSERT_LT(expected.cwiseAbs().maxCoeff(), opt.max_dls_step);  // not clamped
     IkResult<double> res(m);
-    const Vector6<double> e_step = ik_step_direction(m, data, chain, t, q, opt, res.workspace);
+    IkWorkspace<double> ws(m);
+    const Vector6<double> e_step = ik_step_direction(m, data, chain, t, q, opt, ws);
     EXPECT_LT((e_step - e).norm(), 1e-15);
-    EXPECT_LT((res.workspace.dq.head(chain.size()) - expected).norm(), 1e-9 * expected.norm()) << to_string(method);
+    EXPECT_LT((ws.dq.head(chain.size()) - expected).norm(), 1e-9 * expected.norm()) << to_string(method);
   }
 }
 
@@ -310,14 +317,41 @@ TEST(Ik, JointsOnALimitPushedOutwardAreHeld) {
     IkOptions<double> opt;
     opt.method = method;
     IkResult<double> res(m);
+    IkWorkspace<double> ws(m);
     Eigen::VectorXd q1 = q;
     forward_kinematics(m, data, q1);
     const double e0 = tip_error(data, chain, t).norm();
-    EXPECT_EQ(sdls_step(m, data, chain, t, q1, opt, res), 0) << to_string(method);
+    EXPECT_EQ(ik_step(m, data, chain, t, q1, opt, ws), 0) << to_string(method);
     EXPECT_EQ(q1(j), m.limits(j).lower) << to_string(method);
     forward_kinematics(m, data, q1);
     const double e1 = tip_error(data, chain, t).norm();
     EXPECT_LT(e1, e0) << to_string(method);
+  }
+}
+
+// The workspace is scratch only, carrying nothing from one solve to the next: one workspace
+// shared by both arms' alternating solves gives what a fresh workspace gives.
+TEST(Ik, OneWorkspaceServesSeveralChains) {
+  const Model<double> m = load(kBaxterLeft);
+  Data<double> data(m);
+  const Chain left = make_chain(m, "base", "left_hand"), right = make_chain(m, "base", "right_hand");
+  Rng rng(39);
+  IkWorkspace<double> shared(m);
+  IkOptions<double> opt;
+  opt.restarts = 5;
+  for (int k = 0; k < 5; ++k) {
+    for (const Chain* chain : {&left, &right}) {
+      forward_kinematics(m, data, random_chain_q(m, *chain, m.neutral_configuration(), rng));
+      const auto t = IkTarget<double>::from_pose(data.X_W_frame[static_cast<std::size_t>(chain->tip_frame)]);
+      IkResult<double> a(m), b(m);
+      IkWorkspace<double> fresh(m);
+      solve_ik(m, data, *chain, t, m.neutral_configuration(), opt, shared, a);
+      solve_ik(m, data, *chain, t, m.neutral_configuration(), opt, fresh, b);
+      // Not bit for bit: Eigen's vectorized reductions depend on the buffers' alignment.
+      EXPECT_LT((a.q - b.q).cwiseAbs().maxCoeff(), 1e-9);
+      EXPECT_EQ(a.iterations, b.iterations);
+      EXPECT_EQ(a.converged, b.converged);
+    }
   }
 }
 
@@ -334,7 +368,8 @@ TEST(Ik, PositionOnlyTargets) {
   IkOptions<double> opt;
   opt.restarts = 10;
   IkResult<double> res(m);
-  sdls_solve(m, data, chain, t, m.neutral_configuration(), opt, res);
+  IkWorkspace<double> ws(m);
+  solve_ik(m, data, chain, t, m.neutral_configuration(), opt, ws, res);
   EXPECT_TRUE(res.converged);
   EXPECT_LT(res.position_error, 2e-5);
 }
@@ -348,6 +383,7 @@ TEST(Ik, SolveAndStepDoNotAllocate) {
   forward_kinematics(m, data, q_goal);
   const auto t = IkTarget<double>::from_pose(data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)]);
   IkResult<double> res(m);
+  IkWorkspace<double> ws(m);
   Eigen::VectorXd seed = m.neutral_configuration();
   seed(m.joint_index("left_s1")) = m.limits(m.joint_index("left_s1")).lower;  // the active set too
   Eigen::VectorXd q = seed;
@@ -356,8 +392,8 @@ TEST(Ik, SolveAndStepDoNotAllocate) {
     opt.method = method;
     opt.restarts = 5;
     test::AllocationCounter guard;
-    sdls_solve(m, data, chain, t, seed, opt, res);
-    sdls_step(m, data, chain, t, q, opt, res);
+    solve_ik(m, data, chain, t, seed, opt, ws, res);
+    ik_step(m, data, chain, t, q, opt, ws);
     EXPECT_EQ(guard.count(), 0u) << to_string(method);
   }
 }
@@ -367,40 +403,47 @@ TEST(Ik, BadInputIsAnError) {
   Data<double> data(m);
   const Chain chain = make_chain(m, "base", "left_hand");
   IkResult<double> res(m);
+  IkWorkspace<double> ws(m);
   IkOptions<double> opt;
   const Eigen::VectorXd seed = m.neutral_configuration();
   IkTarget<double> t;
   t.p << 0.5, 0.5, 0.2;
-  EXPECT_THAT([&] { sdls_solve(m, data, chain, t, Eigen::VectorXd::Zero(3), opt, res); },
-              testing::ThrowsMessage<Error>(HasSubstr("sdls_solve: q_seed: expected size 14, got 3")));
+  EXPECT_THAT([&] { solve_ik(m, data, chain, t, Eigen::VectorXd::Zero(3), opt, ws, res); },
+              testing::ThrowsMessage<Error>(HasSubstr("solve_ik: q_seed: expected size 14, got 3")));
   IkTarget<double> nan_t = t;
   nan_t.p(1) = std::nan("");
-  EXPECT_THAT([&] { sdls_solve(m, data, chain, nan_t, seed, opt, res); },
+  EXPECT_THAT([&] { solve_ik(m, data, chain, nan_t, seed, opt, ws, res); },
               testing::ThrowsMessage<Error>(HasSubstr("target position: entry 1 is nan")));
   IkTarget<double> bad_R = t;
   bad_R.R(0, 0) = 2;
-  EXPECT_THAT([&] { sdls_solve(m, data, chain, bad_R, seed, opt, res); },
+  EXPECT_THAT([&] { solve_ik(m, data, chain, bad_R, seed, opt, ws, res); },
               testing::ThrowsMessage<Error>(HasSubstr("not a rotation matrix")));
   Eigen::VectorXd outside = seed;
   outside(m.joint_index("left_e1")) = 3.0;
-  EXPECT_THAT([&] { sdls_solve(m, data, chain, t, outside, opt, res); },
+  EXPECT_THAT([&] { solve_ik(m, data, chain, t, outside, opt, ws, res); },
               testing::ThrowsMessage<Error>(HasSubstr("seed of joint 'left_e1' (3) is outside its limits")));
   IkOptions<double> bad_opt;
   bad_opt.max_iterations = 0;
-  EXPECT_THAT([&] { sdls_solve(m, data, chain, t, seed, bad_opt, res); },
+  EXPECT_THAT([&] { solve_ik(m, data, chain, t, seed, bad_opt, ws, res); },
               testing::ThrowsMessage<Error>(HasSubstr("max_iterations must be >= 1")));
   IkOptions<double> bad_lm = opt;
   bad_lm.lm_bias_damping = 0;
-  EXPECT_THAT([&] { sdls_solve(m, data, chain, t, seed, bad_lm, res); },
+  EXPECT_THAT([&] { solve_ik(m, data, chain, t, seed, bad_lm, ws, res); },
               testing::ThrowsMessage<Error>(HasSubstr("lm_bias_damping and dls_lambda > 0")));
   IkOptions<double> bad_stall = opt;
   bad_stall.stall_iterations = 0;
-  EXPECT_THAT([&] { sdls_solve(m, data, chain, t, seed, bad_stall, res); },
+  EXPECT_THAT([&] { solve_ik(m, data, chain, t, seed, bad_stall, ws, res); },
               testing::ThrowsMessage<Error>(HasSubstr("stall_iterations must be >= 1")));
   const Model<double> other = load(ArmCase{"ur5e_sih/ur5e_sih.urdf", "base_link", "tool0", {}});
   const Chain other_chain = make_chain(other, "base_link", "tool0");
-  EXPECT_THAT([&] { sdls_solve(m, data, other_chain, t, seed, opt, res); },
+  EXPECT_THAT([&] { solve_ik(m, data, other_chain, t, seed, opt, ws, res); },
               testing::ThrowsMessage<Error>(HasSubstr("made for another model")));
+  IkWorkspace<double> other_ws(other);
+  EXPECT_THAT([&] { solve_ik(m, data, chain, t, seed, opt, other_ws, res); },
+              testing::ThrowsMessage<Error>(HasSubstr("solve_ik: workspace (made for another model)")));
+  Eigen::VectorXd q = seed;
+  EXPECT_THAT([&] { ik_step(m, data, chain, t, q, opt, other_ws); },
+              testing::ThrowsMessage<Error>(HasSubstr("ik_step: workspace (made for another model)")));
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
-// Inverse kinematics by selectively damped least squares (Buss & Kim 2005, "Selectively damped
-// least squares for inverse kinematics", J. Graphics Tools 10(3)), by Levenberg-Marquardt with
-// error-dependent damping (Sugihara 2011, "Solvability-unconcerned inverse kinematics by the
-// Levenberg-Marquardt method", IEEE T-RO 27(5)), and by damped least squares and the
-// pseudo-inverse, all behind one interface.
+// Inverse kinematics behind one interface, solve_ik / ik_step, with the method an option
+// (IkOptions::method): Levenberg-Marquardt with error-dependent damping (the default; Sugihara
+// 2011, "Solvability-unconcerned inverse kinematics by the Levenberg-Marquardt method", IEEE
+// T-RO 27(5)), selectively damped least squares (Buss & Kim 2005, "Selectively damped least
+// squares for inverse kinematics", J. Graphics Tools 10(3)), damped least squares and the
+// pseudo-inverse. As Data is apart from Model, the solver's scratch (IkWorkspace) is apart from
+// what it reports (IkResult).
 //
 // One iteration:
 //   1. e = pose_error(target, FK(q)), weighted per block; each block clamped in norm to
@@ -34,8 +36,9 @@
 // the limits and, for a revolute joint whose range exceeds one turn, within the turn centred on
 // the range (every angle has a representative there, away from the limits). The result is the
 // best configuration reached over all attempts. With restarts = 0 the solve is deterministic in
-// q_seed alone. Neither sdls_solve nor sdls_step allocates: their buffers live in the IkResult's
-// workspace (sized once for the model).
+// q_seed alone. Neither solve_ik nor ik_step allocates: their buffers live in the caller's
+// IkWorkspace (sized once for the model; one per thread). Arguments are validated once per call;
+// the iterations run the unchecked FK and Jacobian (forward_kinematics_unchecked).
 #pragma once
 
 #include <chrono>
@@ -111,7 +114,8 @@ inline const char* to_string(IkStatus s) {
   return "unknown";
 }
 
-/// Scratch for the solvers, sized once for a model (one per thread; IkResult carries one).
+/// Scratch for solve_ik, ik_step and ik_step_direction, sized once for a model (one per thread):
+/// what the solver writes while it runs, as Data is for FK. Any chain of that model can use it.
 template <class S = double>
 struct IkWorkspace {
   explicit IkWorkspace(const Model<S>& model)
@@ -132,9 +136,10 @@ struct IkWorkspace {
   Eigen::LLT<Matrix6<S>> llt{6};
 };
 
+/// What solve_ik reports (the scratch is IkWorkspace's).
 template <class S = double>
 struct IkResult {
-  explicit IkResult(const Model<S>& model) : q(VectorX<S>::Zero(model.nq())), workspace(model) {}
+  explicit IkResult(const Model<S>& model) : q(VectorX<S>::Zero(model.nq())) {}
 
   bool converged = false;
   IkStatus status = IkStatus::kIterationBudget;
@@ -147,9 +152,6 @@ struct IkResult {
   int limit_projections = 0;               // joint values projected onto their limits
   bool iteration_budget_hit = false;
   bool time_budget_hit = false;
-
-  /// The solver's scratch: a result reused for the next solve makes that solve allocation-free.
-  IkWorkspace<S> workspace;
 
   void reset() {
     converged = false;
@@ -333,7 +335,7 @@ void draw_restart(const Model<S>& model, const Chain& chain, Rng& rng, IkWorkspa
 
 }  // namespace detail
 
-/// One iteration's step at q (all of q): FK along the chain must be current (sdls_step computes
+/// One iteration's step at q (all of q): FK along the chain must be current (ik_step computes
 /// it). Writes the step into ws.dq (chain columns; other joints 0) and returns the unweighted pose
 /// error before the step.
 template <class S, class DQ>
@@ -348,16 +350,15 @@ Vector6<S> ik_step_direction(const Model<S>& model, const Data<S>& data, const C
   return e;
 }
 
-/// One IK iteration from q (all of q, updated in place): FK along the chain, the step, the joint
-/// limit projection. Returns the number of joints projected onto a limit. Uses result's workspace
-/// only (the result's other fields are untouched). Allocation-free.
+/// One IK iteration of options.method from q (all of q, updated in place): FK along the chain,
+/// the step, the joint limit projection. Returns the number of joints projected onto a limit.
+/// Allocation-free.
 template <class S, class DQ>
-int sdls_step(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
-              const Eigen::MatrixBase<DQ>& q_io, const IkOptions<S>& options, IkResult<S>& result) {
+int ik_step(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
+            const Eigen::MatrixBase<DQ>& q_io, const IkOptions<S>& options, IkWorkspace<S>& ws) {
   auto& q = const_cast<Eigen::MatrixBase<DQ>&>(q_io);
-  IkWorkspace<S>& ws = result.workspace;
-  detail::check_ik_arguments(model, data, chain, target, options, ws, "sdls_step");
-  check_size(q.size(), model.nq(), "sdls_step: q");
+  detail::check_ik_arguments(model, data, chain, target, options, ws, "ik_step");
+  check_size(q.size(), model.nq(), "ik_step: q");
   forward_kinematics(model, data, q, chain);
   const Pose<S>& X = data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)];
   ws.dq.setZero();
@@ -365,20 +366,21 @@ int sdls_step(const Model<S>& model, Data<S>& data, const Chain& chain, const Ik
   return detail::apply_step(chain, ws, q);
 }
 
-/// Solves for the chain's tip reaching `target`, starting from q_seed (all of q; joints outside the
-/// chain are kept). See the file comment for the methods, convergence, restarts and budgets.
+/// Solves for the chain's tip reaching `target` by options.method, starting from q_seed (all of q;
+/// joints outside the chain are kept), writing into `result` and using `ws` as scratch. See the
+/// file comment for the methods, convergence, restarts and budgets. Allocation-free.
 template <class S, class DQ>
-void sdls_solve(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
-                const Eigen::MatrixBase<DQ>& q_seed, const IkOptions<S>& options, IkResult<S>& result) {
-  IkWorkspace<S>& ws = result.workspace;
-  detail::check_ik_arguments(model, data, chain, target, options, ws, "sdls_solve");
-  check_size(q_seed.size(), model.nq(), "sdls_solve: q_seed");
-  check_size(result.q.size(), model.nq(), "sdls_solve: result.q (made for another model)");
+void solve_ik(const Model<S>& model, Data<S>& data, const Chain& chain, const IkTarget<S>& target,
+              const Eigen::MatrixBase<DQ>& q_seed, const IkOptions<S>& options, IkWorkspace<S>& ws,
+              IkResult<S>& result) {
+  detail::check_ik_arguments(model, data, chain, target, options, ws, "solve_ik");
+  check_size(q_seed.size(), model.nq(), "solve_ik: q_seed");
+  check_size(result.q.size(), model.nq(), "solve_ik: result.q (made for another model)");
   ws.q = q_seed;
-  check_finite(ws.q, "sdls_solve: q_seed");
+  check_finite(ws.q, "solve_ik: q_seed");
   for (int k = 0; k < chain.size(); ++k) {
     const int i = chain.q_indices[static_cast<std::size_t>(k)];
-    check(ws.q(i) >= ws.lower(i) && ws.q(i) <= ws.upper(i), "sdls_solve: seed of joint '", model.joint_name(i), "' (",
+    check(ws.q(i) >= ws.lower(i) && ws.q(i) <= ws.upper(i), "solve_ik: seed of joint '", model.joint_name(i), "' (",
           ws.q(i), ") is outside its limits [", ws.lower(i), ", ", ws.upper(i), "]");
   }
   const auto t0 = std::chrono::steady_clock::now();
