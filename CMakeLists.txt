@@ -81,7 +81,7 @@ endif()
 add_library(motiongen_project_options INTERFACE)
 target_link_libraries(motiongen_project_options INTERFACE motiongen_portable_options)
 if(MOTIONGEN_NATIVE)
-  # Debian's KDL, FCL and OMPL are built for 16-byte Eigen alignment: every native-built target
+  # Debian's KDL and FCL are built for 16-byte Eigen alignment: every native-built target
   # must agree with them, or objects crossing the library boundary are misaligned (segfault).
   target_compile_options(motiongen_project_options INTERFACE -march=native)
   target_compile_definitions(motiongen_project_options INTERFACE EIGEN_MAX_ALIGN_BYTES=16)

@@ -1,5 +1,3 @@
-# core: Rng, so3 / pose error, JointTrajectory, filters, Plant concept. Three TUs, split so that
-# the Eigen-heavy ones (so3, trajectory + filters) compile in parallel on two cores.
-motiongen_add_test_module(core
-  SOURCES test_rng_plant.cpp test_so3.cpp test_trajectory_filters.cpp
-  LIBS GTest::gmock)
+# core: Rng (with golden values), so3 / pose error, JointTrajectory, filters, Plant concept, and the
+# allocation counter the other modules' tests rely on.
+motiongen_add_test_module(core LIBS GTest::gmock)

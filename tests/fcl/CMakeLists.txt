@@ -1,3 +1,5 @@
 if(TARGET motiongen_fcl)
-  motiongen_add_test_module(fcl SOURCES test_fcl.cpp LIBS motiongen_fcl)
+  motiongen_add_test_module(fcl LIBS motiongen_fcl)
+else()
+  motiongen_skip_module("FCL or libccd missing (Debian libfcl-dev, libccd-dev)")
 endif()

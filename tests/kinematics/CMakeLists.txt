@@ -2,10 +2,9 @@
 # here and in benchmarks/ only, never in headers or examples. Its chains are built from the
 # urdfdom model in test code (kdl_parser drags in ROS).
 find_package(orocos_kdl REQUIRED)
-set(_sources test_model.cpp)
-set(_libs GTest::gmock)
 if(TARGET motiongen_urdf)
-  list(APPEND _sources test_urdf.cpp test_kdl.cpp test_dynamics.cpp test_ik.cpp)
-  list(APPEND _libs motiongen_urdf ${orocos_kdl_LIBRARIES})
+  motiongen_add_test_module(kinematics LIBS GTest::gmock motiongen_urdf ${orocos_kdl_LIBRARIES})
+else()
+  message(STATUS "motiongen: tests/kinematics without urdfdom: test_model.cpp only")
+  motiongen_add_test_module(kinematics SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_model.cpp LIBS GTest::gmock)
 endif()
-motiongen_add_test_module(kinematics SOURCES ${_sources} LIBS ${_libs})

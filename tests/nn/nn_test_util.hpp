@@ -14,36 +14,42 @@ struct GradErrors {
   double input = 0.0;
 };
 
-/// Relative errors of the analytic parameter gradient and input gradient against central
-/// differences, over the whole gradient.
+/// Relative errors of the analytic parameter gradient (what backward added to a gradient that
+/// starts at random values) and input gradient against central differences, over the whole
+/// gradient.
 template <Layer L>
-GradErrors gradient_errors(const L& layer, Shape shape, const Vec<double>& params, const Mat<double>& x,
+GradErrors gradient_errors(const L& layer, Shape shape, const VectorX<double>& params, const MatrixX<double>& x,
                            std::uint64_t seed = 7, double h = 1e-6) {
   Rng rng(seed);
-  Mat<double> w(layer.output_size(), shape.cols());
+  MatrixX<double> w(layer.output_size(), shape.cols());
   rng.fill_normal(w);
   auto ws = layer.make_workspace(shape);
-  Mat<double> y(layer.output_size(), shape.cols());
-  auto loss = [&](const Vec<double>& p, const Mat<double>& xx) {
+  MatrixX<double> y(layer.output_size(), shape.cols());
+  auto loss = [&](const VectorX<double>& p, const MatrixX<double>& xx) {
     auto ws2 = layer.make_workspace(shape);
-    Mat<double> yy(layer.output_size(), shape.cols());
+    MatrixX<double> yy(layer.output_size(), shape.cols());
     layer.forward(p, xx, yy, ws2);
     return (w.array() * yy.array()).sum();
   };
   layer.forward(params, x, y, ws);
-  Vec<double> g = Vec<double>::Zero(params.size());
-  Mat<double> dx(x.rows(), x.cols());
+  // dparams is documented as accumulated and dx as overwritten: start both at random values, so
+  // a backward that overwrites dparams or adds into dx fails the check below.
+  VectorX<double> g0(params.size());
+  rng.fill_normal(g0);
+  VectorX<double> g = g0;
+  MatrixX<double> dx(x.rows(), x.cols());
+  rng.fill_normal(dx);
   layer.backward(params, ws, w, dx, 0, g);
   GradErrors e;
   if (params.size() > 0) {
-    const Vec<double> g_num =
+    const VectorX<double> g_num =
         motiongen::test::numerical_gradient([&](const Eigen::VectorXd& p) { return loss(p, x); }, params, h);
-    e.params = motiongen::test::relative_error(g, g_num);
+    e.params = motiongen::test::relative_error(g - g0, g_num);
   }
   const Eigen::VectorXd x_flat = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
-  const Vec<double> dx_num = motiongen::test::numerical_gradient(
+  const VectorX<double> dx_num = motiongen::test::numerical_gradient(
       [&](const Eigen::VectorXd& xf) {
-        const Mat<double> xx = Eigen::Map<const Mat<double>>(xf.data(), x.rows(), x.cols());
+        const MatrixX<double> xx = Eigen::Map<const MatrixX<double>>(xf.data(), x.rows(), x.cols());
         return loss(params, xx);
       },
       x_flat, h);
@@ -52,16 +58,16 @@ GradErrors gradient_errors(const L& layer, Shape shape, const Vec<double>& param
 }
 
 template <Layer L>
-Vec<double> random_params(const L& layer, std::uint64_t seed) {
+VectorX<double> random_params(const L& layer, std::uint64_t seed) {
   Rng rng(seed);
-  Vec<double> p(layer.param_size());
+  VectorX<double> p(layer.param_size());
   layer.init(p, rng);
   return p;
 }
 
-inline Mat<double> random_input(Index rows, Index cols, std::uint64_t seed, double scale = 1.0) {
+inline MatrixX<double> random_input(Index rows, Index cols, std::uint64_t seed, double scale = 1.0) {
   Rng rng(seed);
-  Mat<double> x(rows, cols);
+  MatrixX<double> x(rows, cols);
   rng.fill_normal(x);
   return x * scale;
 }

@@ -1,11 +1,13 @@
 // Layers, composition, free vectors, standardization, freezing: finite-difference gradients,
 // input-gradient slices and the no-allocation guarantee.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
 #include "motiongen/nn/activation.hpp"
 #include "motiongen/nn/compose.hpp"
 #include "motiongen/nn/free_vector.hpp"
+#include "motiongen/nn/gemm.hpp"
 #include "motiongen/nn/linear.hpp"
 #include "motiongen/nn/network.hpp"
 #include "motiongen/nn/standardize.hpp"
@@ -14,6 +16,7 @@
 namespace motiongen::nn {
 namespace {
 
+using ::testing::HasSubstr;
 using test::gradient_errors;
 using test::random_input;
 using test::random_params;
@@ -47,11 +50,11 @@ TEST(Linear, InitializationBounds) {
 
 TEST(Linear, ForwardIsAffineMap) {
   const Linear<double> layer(2, 2);
-  Vec<double> p(6);
+  VectorX<double> p(6);
   p << 1, 2, 3, 4, 0.5, -0.5;  // W = [1 3; 2 4] column-major, b = [0.5, -0.5]
-  Mat<double> x(2, 1);
+  MatrixX<double> x(2, 1);
   x << 1, 1;
-  Mat<double> y(2, 1);
+  MatrixX<double> y(2, 1);
   auto ws = layer.make_workspace(Shape{1, 1});
   layer.forward(p, x, y, ws);
   EXPECT_DOUBLE_EQ(y(0, 0), 4.5);
@@ -61,10 +64,10 @@ TEST(Linear, ForwardIsAffineMap) {
 template <class L>
 void expect_activation_gradients(const L& layer, double scale = 1.0) {
   // Inputs away from 0 keep ReLU/ELU away from their kinks.
-  Mat<double> x = random_input(layer.input_size(), 6, 11, scale);
+  MatrixX<double> x = random_input(layer.input_size(), 6, 11, scale);
   for (Index i = 0; i < x.size(); ++i)
     if (std::abs(x(i)) < 0.05) x(i) = 0.3;
-  const auto e = gradient_errors(layer, Shape{2, 3}, Vec<double>(), x);
+  const auto e = gradient_errors(layer, Shape{2, 3}, VectorX<double>(), x);
   EXPECT_LT(e.input, kTol) << layer.describe();
 }
 
@@ -121,14 +124,14 @@ TEST(Compose, InputGradientSliceMatchesFullGradient) {
   Concat two(Sequential(Linear<double>(7, 4), Tanh<double>(4)), Linear<double>(7, 3));
   const auto p = random_params(q, 1);
   const auto p2 = random_params(two, 2);
-  const Mat<double> x = random_input(7, 10, 3);
+  const MatrixX<double> x = random_input(7, 10, 3);
   for (int variant = 0; variant < 2; ++variant) {
-    auto check_slice = [&](const auto& layer, const Vec<double>& params) {
+    auto check_slice = [&](const auto& layer, const VectorX<double>& params) {
       auto ws = layer.make_workspace(Shape{1, 10});
-      Mat<double> y(layer.output_size(), 10);
+      MatrixX<double> y(layer.output_size(), 10);
       layer.forward(params, x, y, ws);
-      const Mat<double> dy = random_input(layer.output_size(), 10, 4);
-      Mat<double> dx_full(7, 10), dx_slice(2, 10);
+      const MatrixX<double> dy = random_input(layer.output_size(), 10, 4);
+      MatrixX<double> dx_full(7, 10), dx_slice(2, 10);
       layer.backward(params, ws, dy, dx_full, 0, no_param_grad<double>());
       layer.backward(params, ws, dy, dx_slice, 5, no_param_grad<double>());
       EXPECT_LT((dx_full.bottomRows(2) - dx_slice).norm(), 1e-12 * (1 + dx_full.norm()));
@@ -144,11 +147,11 @@ TEST(Compose, SizeMismatchIsAnError) {
   EXPECT_THROW(Concat(Linear<double>(3, 4), Linear<double>(2, 2)), Error);
   const Linear<double> l(3, 2);
   auto ws = l.make_workspace(Shape{1, 4});
-  const Vec<double> p = Vec<double>::Zero(l.param_size());
-  Mat<double> y(2, 4);
-  EXPECT_THROW(l.forward(p, Mat<double>::Zero(4, 4), y, ws), Error);      // wrong rows
-  EXPECT_THROW(l.forward(p, Mat<double>::Zero(3, 5), y, ws), Error);      // wrong columns
-  EXPECT_THROW(l.forward(Vec<double>::Zero(3), Mat<double>::Zero(3, 4), y, ws), Error);
+  const VectorX<double> p = VectorX<double>::Zero(l.param_size());
+  MatrixX<double> y(2, 4);
+  EXPECT_THROW(l.forward(p, MatrixX<double>::Zero(4, 4), y, ws), Error);      // wrong rows
+  EXPECT_THROW(l.forward(p, MatrixX<double>::Zero(3, 5), y, ws), Error);      // wrong columns
+  EXPECT_THROW(l.forward(VectorX<double>::Zero(3), MatrixX<double>::Zero(3, 4), y, ws), Error);
   try {
     Sequential(Linear<double>(3, 4), Linear<double>(5, 2));
   } catch (const Error& e) {
@@ -168,14 +171,14 @@ TEST(FreeVector, LogStdBesideMeanNetwork) {
 TEST(Standardize, ForwardInverseAndGradients) {
   const Standardize<double> st(3);
   const Standardize<double> inv(3, Standardize<double>::Direction::kInverse);
-  Mat<double> data = random_input(3, 50, 5);
+  MatrixX<double> data = random_input(3, 50, 5);
   data.row(0) = data.row(0) * 10.0 + Eigen::RowVectorXd::Constant(50, 4.0);
   data.row(2).setConstant(7.0);  // constant feature -> scale 1
-  Vec<double> p(6);
+  VectorX<double> p(6);
   Rng rng(1);
   st.init(p, rng);
   st.fit(p, data);
-  Mat<double> z(3, 50), back(3, 50);
+  MatrixX<double> z(3, 50), back(3, 50);
   auto ws = st.make_workspace(Shape{1, 50});
   st.forward(p, data, z, ws);
   EXPECT_NEAR(z.row(0).mean(), 0.0, 1e-12);
@@ -188,26 +191,26 @@ TEST(Standardize, ForwardInverseAndGradients) {
   EXPECT_EQ(e.params, 1.0);  // frozen: analytic gradient is zero, numeric one is not
   const auto ei = gradient_errors(inv, Shape{1, 4}, p, random_input(3, 4, 6));
   EXPECT_LT(ei.input, kTol);
-  Vec<double> m(6);
+  VectorX<double> m(6);
   st.trainable(m);
   EXPECT_EQ(m.sum(), 0.0);
-  Vec<double> bad = Vec<double>::Ones(3);
+  VectorX<double> bad = VectorX<double>::Ones(3);
   bad(1) = 0.0;
-  EXPECT_THROW(st.set_statistics(p, Vec<double>::Zero(3), bad), Error);
+  EXPECT_THROW(st.set_statistics(p, VectorX<double>::Zero(3), bad), Error);
 }
 
 TEST(Frozen, SkipsParameterGradientButPassesInputGradient) {
   Network net(Sequential(Frozen(Sequential(Linear<double>(3, 4), Relu<double>(4))), Linear<double>(4, 2)));
   Rng rng(2);
   net.init(rng);
-  const Vec<double> mask = net.trainable_mask();
+  const VectorX<double> mask = net.trainable_mask();
   EXPECT_EQ(mask.head(16).sum(), 0.0);
   EXPECT_EQ(mask.tail(10).sum(), 10.0);
   auto ws = net.make_workspace(Shape{1, 3});
-  Mat<double> y(2, 3), dx(3, 3);
+  MatrixX<double> y(2, 3), dx(3, 3);
   net.forward(random_input(3, 3, 1), y, ws);
   net.zero_grad();
-  net.backward(ws, Mat<double>::Ones(2, 3), dx);
+  net.backward(ws, MatrixX<double>::Ones(2, 3), dx);
   EXPECT_EQ(net.grads().head(16).norm(), 0.0);
   EXPECT_GT(net.grads().tail(10).norm(), 0.0);
   EXPECT_GT(dx.norm(), 0.0);
@@ -224,8 +227,8 @@ TEST(Network, ForwardBackwardAllocateNothing) {
   net.init(rng);
   const Shape shape{90, 32};
   auto ws = net.make_workspace(shape);
-  const Mat<double> x = random_input(6, shape.cols(), 5);
-  Mat<double> y(17, shape.cols()), dy = Mat<double>::Ones(17, shape.cols()), dx(2, shape.cols());
+  const MatrixX<double> x = random_input(6, shape.cols(), 5);
+  MatrixX<double> y(17, shape.cols()), dy = MatrixX<double>::Ones(17, shape.cols()), dx(2, shape.cols());
   net.forward(x, y, ws);  // warm-up (Eigen's GEMM blocking sizes are computed once)
   motiongen::test::AllocationCounter guard;
   for (int rep = 0; rep < 2; ++rep) {
@@ -235,17 +238,56 @@ TEST(Network, ForwardBackwardAllocateNothing) {
   EXPECT_EQ(guard.count(), 0u);
 }
 
+// Large products: Eigen's GEMM would heap-allocate its packing buffers here (they exceed its
+// 128 KiB stack limit); the workspace owns them instead (nn/gemm.hpp).
+TEST(Linear, LargeForwardBackwardAllocatesNothing) {
+  Linear<float> layer(256, 256);
+  Rng rng(3);
+  VectorX<float> p(layer.param_size()), g = VectorX<float>::Zero(layer.param_size());
+  layer.init(p, rng);
+  const Shape shape{1, 256};
+  auto ws = layer.make_workspace(shape);
+  EXPECT_TRUE(ws.y_wx.owns_buffers());
+  MatrixX<float> x(256, 256), y(256, 256), dy(256, 256), dx(256, 256);
+  rng.fill_normal(x);
+  rng.fill_normal(dy);
+  motiongen::test::AllocationCounter guard;
+  layer.forward(p, x, y, ws);
+  layer.backward(p, ws, dy, dx, 0, g);
+  EXPECT_EQ(guard.count(), 0u);
+}
+
+TEST(GemmBuffers, OwnedBuffersGiveEigensProduct) {
+  for (Index n : {3, 40, 300}) {
+    const MatrixX<double> A = MatrixX<double>::Random(n + 1, n), B = MatrixX<double>::Random(n, n + 2);
+    const MatrixX<double> C0 = MatrixX<double>::Random(n + 1, n + 2);
+    GemmBuffers<double> buf(n + 1, n + 2, n);
+    EXPECT_EQ(buf.owns_buffers(), n == 300) << n;
+    MatrixX<double> C = C0;
+    buf.accumulate(A, B, C, 0.5);
+    EXPECT_LT((C - (C0 + 0.5 * A * B)).norm(), 1e-12 * (1.0 + C.norm())) << n;
+    // Transposed operands, as Linear's backward passes them.
+    const MatrixX<double> At = A.transpose(), Bt = B.transpose();
+    MatrixX<double> D = C0;
+    GemmBuffers<double>(n + 1, n + 2, n).accumulate(At.transpose(), Bt.transpose(), D);
+    EXPECT_LT((D - (C0 + A * B)).norm(), 1e-12 * (1.0 + D.norm())) << n;
+  }
+  GemmBuffers<double> buf(300, 300, 300);
+  MatrixX<double> A(300, 300), B(200, 300), C(300, 300);
+  EXPECT_THAT([&] { buf.accumulate(A, B, C); }, testing::ThrowsMessage<Error>(HasSubstr("does not match")));
+}
+
 TEST(Network, FloatMatchesDouble) {
   Sequential nd(Linear<double>(4, 16), Tanh<double>(16), Linear<double>(16, 3));
   Sequential nf(Linear<float>(4, 16), Tanh<float>(16), Linear<float>(16, 3));
   const auto p = random_params(nd, 9);
-  const Vec<float> pf = p.cast<float>();
-  const Mat<double> x = random_input(4, 8, 1);
-  const Mat<float> xf = x.cast<float>();
+  const VectorX<float> pf = p.cast<float>();
+  const MatrixX<double> x = random_input(4, 8, 1);
+  const MatrixX<float> xf = x.cast<float>();
   auto wsd = nd.make_workspace(Shape{1, 8});
   auto wsf = nf.make_workspace(Shape{1, 8});
-  Mat<double> yd(3, 8);
-  Mat<float> yf(3, 8);
+  MatrixX<double> yd(3, 8);
+  MatrixX<float> yf(3, 8);
   nd.forward(p, x, yd, wsd);
   nf.forward(pf, xf, yf, wsf);
   EXPECT_LT((yd - yf.cast<double>()).norm() / yd.norm(), 1e-5);

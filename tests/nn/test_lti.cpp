@@ -36,8 +36,8 @@ std::vector<double> direct_form(const std::vector<double>& b, const std::vector<
 }
 
 /// Reference MIMO response from the SISO direct form, summed over inputs.
-Mat<double> reference_forward(const Lti<double>& l, const Vec<double>& c, const Mat<double>& x, Shape s, bool steady) {
-  Mat<double> y = Mat<double>::Zero(l.output_size(), s.cols());
+MatrixX<double> reference_forward(const Lti<double>& l, const VectorX<double>& c, const MatrixX<double>& x, Shape s, bool steady) {
+  MatrixX<double> y = MatrixX<double>::Zero(l.output_size(), s.cols());
   for (Index o = 0; o < l.output_size(); ++o)
     for (Index i = 0; i < l.input_size(); ++i) {
       std::vector<double> b, a;
@@ -58,9 +58,9 @@ Mat<double> reference_forward(const Lti<double>& l, const Vec<double>& c, const 
 }
 
 /// Random coefficients with poles safely inside the unit circle (the gradient is then well scaled).
-Vec<double> stable_coefficients(const Lti<double>& l, std::uint64_t seed) {
+VectorX<double> stable_coefficients(const Lti<double>& l, std::uint64_t seed) {
   Rng rng(seed);
-  Vec<double> c(l.coeff_count());
+  VectorX<double> c(l.coeff_count());
   for (Index k = 0; k < c.size(); ++k) c(k) = rng.uniform(-0.5, 0.5);
   for (Index o = 0; o < l.output_size(); ++o)
     for (Index i = 0; i < l.input_size(); ++i)
@@ -78,36 +78,36 @@ TEST(Lti, ForwardMatchesDirectFormIir) {
     for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState}) {
       const Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
       const Shape s{12, 3};
-      const Vec<double> c = stable_coefficients(l, 3);
-      const Mat<double> x = random_input(cf.in, s.cols(), 4);
+      const VectorX<double> c = stable_coefficients(l, 3);
+      const MatrixX<double> x = random_input(cf.in, s.cols(), 4);
       auto ws = l.make_workspace(s);
-      Mat<double> y(cf.out, s.cols());
+      MatrixX<double> y(cf.out, s.cols());
       l.forward(c, x, y, ws);
-      const Mat<double> ref = reference_forward(l, c, x, s, ic == InitialState::kSteadyState);
+      const MatrixX<double> ref = reference_forward(l, c, x, s, ic == InitialState::kSteadyState);
       EXPECT_LT((y - ref).norm(), 1e-12 * (1 + ref.norm())) << l.describe();
     }
 }
 
 TEST(Lti, SteadyStateMeansConstantInputGivesConstantOutput) {
   const Lti<double> l(2, 2, 3, 2, 1, InitialState::kSteadyState);
-  const Vec<double> c = stable_coefficients(l, 5);
+  const VectorX<double> c = stable_coefficients(l, 5);
   const Shape s{30, 2};
-  Mat<double> x(2, s.cols());
+  MatrixX<double> x(2, s.cols());
   for (Index t = 0; t < s.steps; ++t) {
     x.col(t * 2) << 0.7, -1.2;
     x.col(t * 2 + 1) << 2.0, 0.1;
   }
   auto ws = l.make_workspace(s);
-  Mat<double> y(2, s.cols());
+  MatrixX<double> y(2, s.cols());
   l.forward(c, x, y, ws);
   for (Index t = 1; t < s.steps; ++t) EXPECT_LT((y.middleCols(t * 2, 2) - y.leftCols(2)).norm(), 1e-12);
   // ... and equals the response after a long run-in from rest.
   const Lti<double> rest(2, 2, 3, 2, 1);
   const Shape long_s{400, 2};
-  Mat<double> xl(2, long_s.cols());
+  MatrixX<double> xl(2, long_s.cols());
   for (Index t = 0; t < long_s.steps; ++t) xl.middleCols(t * 2, 2) = x.leftCols(2);
   auto wsl = rest.make_workspace(long_s);
-  Mat<double> yl(2, long_s.cols());
+  MatrixX<double> yl(2, long_s.cols());
   rest.forward(c, xl, yl, wsl);
   EXPECT_LT((yl.rightCols(2) - y.leftCols(2)).norm(), 1e-9);
 }
@@ -118,7 +118,7 @@ TEST(Lti, GradientsMatchFiniteDifferences) {
     for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState}) {
       const Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
       const Shape s{7, 3};
-      const Vec<double> c = stable_coefficients(l, 8);
+      const VectorX<double> c = stable_coefficients(l, 8);
       const auto e = gradient_errors(l, s, c, random_input(cf.in, s.cols(), 9));
       EXPECT_LT(e.params, 1e-6) << l.describe();
       EXPECT_LT(e.input, 1e-6) << l.describe();
@@ -130,14 +130,14 @@ TEST(Lti, GradientsMatchFiniteDifferences) {
 
 TEST(Lti, InputGradientSlice) {
   const Lti<double> l(5, 3, 2, 2, 1, InitialState::kSteadyState);
-  const Vec<double> c = stable_coefficients(l, 2);
+  const VectorX<double> c = stable_coefficients(l, 2);
   const Shape s{10, 4};
-  const Mat<double> x = random_input(5, s.cols(), 3);
+  const MatrixX<double> x = random_input(5, s.cols(), 3);
   auto ws = l.make_workspace(s);
-  Mat<double> y(3, s.cols());
+  MatrixX<double> y(3, s.cols());
   l.forward(c, x, y, ws);
-  const Mat<double> dy = random_input(3, s.cols(), 4);
-  Mat<double> full(5, s.cols()), part(2, s.cols());
+  const MatrixX<double> dy = random_input(3, s.cols(), 4);
+  MatrixX<double> full(5, s.cols()), part(2, s.cols());
   l.backward(c, ws, dy, full, 0, no_param_grad<double>());
   l.backward(c, ws, dy, part, 2, no_param_grad<double>());
   EXPECT_LT((full.middleRows(2, 2) - part).norm(), 1e-13);
@@ -147,7 +147,7 @@ TEST(Lti, InitializationIsDynoNets) {
   const Lti<double> l(56, 14, 2, 2);
   EXPECT_EQ(l.param_size(), 56 * 14 * 4);
   Rng rng(1);
-  Vec<double> p(l.param_size());
+  VectorX<double> p(l.param_size());
   l.init(p, rng);
   EXPECT_LE(p.cwiseAbs().maxCoeff(), 0.01);
   EXPECT_GT(p.cwiseAbs().maxCoeff(), 0.0099);
@@ -158,33 +158,33 @@ TEST(Lti, FixedIntegratorAndStabilityReport) {
   const auto integ = Lti<double>::integrator(2, 0.01);
   EXPECT_EQ(integ.param_size(), 0);
   const Shape s{50, 1};
-  const Mat<double> x = random_input(2, 50, 1);
+  const MatrixX<double> x = random_input(2, 50, 1);
   auto ws = integ.make_workspace(s);
-  Mat<double> y(2, 50);
-  integ.forward(Vec<double>(), x, y, ws);
+  MatrixX<double> y(2, 50);
+  integ.forward(VectorX<double>(), x, y, ws);
   Eigen::VectorXd cum = Eigen::VectorXd::Zero(2);
   for (Index t = 0; t < 50; ++t) {
     cum += 0.01 * x.col(t);
     EXPECT_LT((y.col(t) - cum).norm(), 1e-13);
   }
-  const auto rep = integ.stability(Vec<double>());
+  const auto rep = integ.stability(VectorX<double>());
   EXPECT_TRUE(rep.stable);
   EXPECT_TRUE(rep.fixed);
   EXPECT_NEAR(rep.max_pole_radius, 1.0, 1e-12);
   EXPECT_NE(rep.message.find("as intended"), std::string::npos) << rep.message;
   EXPECT_NE(integ.describe(), Lti<double>::integrator(2, 0.02).describe());
   // Gradient through a fixed block still reaches the input.
-  const auto e = gradient_errors(integ, Shape{6, 2}, Vec<double>(), random_input(2, 12, 3));
+  const auto e = gradient_errors(integ, Shape{6, 2}, VectorX<double>(), random_input(2, 12, 3));
   EXPECT_LT(e.input, 1e-6);
   // An integrator has no steady state.
-  const auto bad = Lti<double>::fixed(1, 1, Vec<double>::Ones(1), -Vec<double>::Ones(1), 1, 1, 0, InitialState::kSteadyState);
+  const auto bad = Lti<double>::fixed(1, 1, VectorX<double>::Ones(1), -VectorX<double>::Ones(1), 1, 1, 0, InitialState::kSteadyState);
   auto wsb = bad.make_workspace(Shape{3, 1});
-  Mat<double> yb(1, 3);
-  EXPECT_THROW(bad.forward(Vec<double>(), Mat<double>::Ones(1, 3), yb, wsb), Error);
+  MatrixX<double> yb(1, 3);
+  EXPECT_THROW(bad.forward(VectorX<double>(), MatrixX<double>::Ones(1, 3), yb, wsb), Error);
 
   // A learned denominator with poles 2 and 0.5 (z^2 - 2.5 z + 1) is reported unstable, naming the pair.
   const Lti<double> l(2, 2, 1, 2);
-  Vec<double> c = Vec<double>::Zero(l.param_size());
+  VectorX<double> c = VectorX<double>::Zero(l.param_size());
   c(l.a_index(1, 0, 0)) = -2.5;
   c(l.a_index(1, 0, 1)) = 1.0;
   const auto r = l.stability(c);
@@ -204,13 +204,13 @@ TEST(Lti, ForwardBackwardAllocateNothingAndFloatAgrees) {
   const Lti<float> lf(56, 14, 2, 2, 0, InitialState::kSteadyState);
   const Shape s{90, 32};
   Rng rng(3);
-  Vec<double> c(l.param_size());
+  VectorX<double> c(l.param_size());
   l.init(c, rng);
-  const Mat<double> x = random_input(56, s.cols(), 1);
+  const MatrixX<double> x = random_input(56, s.cols(), 1);
   auto ws = l.make_workspace(s);
-  Mat<double> y(14, s.cols()), dx(56, s.cols());
-  const Mat<double> dy = random_input(14, s.cols(), 2);
-  Vec<double> g = Vec<double>::Zero(c.size());
+  MatrixX<double> y(14, s.cols()), dx(56, s.cols());
+  const MatrixX<double> dy = random_input(14, s.cols(), 2);
+  VectorX<double> g = VectorX<double>::Zero(c.size());
   {
     motiongen::test::AllocationCounter guard;
     l.forward(c, x, y, ws);
@@ -218,9 +218,9 @@ TEST(Lti, ForwardBackwardAllocateNothingAndFloatAgrees) {
     EXPECT_EQ(guard.count(), 0u);
   }
   auto wsf = lf.make_workspace(s);
-  Mat<float> yf(14, s.cols());
-  const Vec<float> cf = c.cast<float>();
-  const Mat<float> xf = x.cast<float>();
+  MatrixX<float> yf(14, s.cols());
+  const VectorX<float> cf = c.cast<float>();
+  const MatrixX<float> xf = x.cast<float>();
   lf.forward(cf, xf, yf, wsf);
   EXPECT_LT((yf.cast<double>() - y).norm() / y.norm(), 1e-5);
 }

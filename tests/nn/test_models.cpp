@@ -33,7 +33,7 @@ TEST(Models, ParameterCountsMatchTheThesis) {
 TEST(Models, DwhBranchGradient) {
   const auto branch = make_dwh_branch<double>(6, 4, 5, 3, 2, 2, InitialState::kSteadyState);
   Rng rng(1);
-  Vec<double> p(branch.param_size());
+  VectorX<double> p(branch.param_size());
   rng.fill_uniform(p, -0.4, 0.4);
   const auto e = gradient_errors(branch, Shape{6, 2}, p, random_input(6, 12, 2));
   EXPECT_LT(e.params, 1e-6);
@@ -56,14 +56,14 @@ TEST(Models, FinFrozenInFinDwh) {
   Network net(make_fin_dwh<double>());
   Rng rng(5);
   net.init(rng);
-  const Vec<double> mask = net.trainable_mask();
+  const VectorX<double> mask = net.trainable_mask();
   EXPECT_EQ(mask.head(5294).sum(), 0.0);
   EXPECT_EQ(mask.tail(8086).sum(), 8086.0);
   auto ws = net.make_workspace(Shape{5, 2});
-  Mat<double> y(14, 10);
+  MatrixX<double> y(14, 10);
   net.forward(random_input(42, 10, 1), y, ws);
   net.zero_grad();
-  net.backward(ws, Mat<double>::Ones(14, 10));
+  net.backward(ws, MatrixX<double>::Ones(14, 10));
   EXPECT_EQ(net.grads().head(5294).norm(), 0.0);
   EXPECT_GT(net.grads().tail(8086).norm(), 0.0);
 }
@@ -90,10 +90,10 @@ TEST(Models, CausalityMakesPaddingHarmless) {
   const auto rnn = make_rnn<double>();
   const auto p = random_params(model, 1);
   const auto pr = random_params(rnn, 2);
-  Mat<double> x = random_input(42, 8 * 2, 3);
+  MatrixX<double> x = random_input(42, 8 * 2, 3);
   auto ws = model.make_workspace(Shape{8, 2});
   auto wsr = rnn.make_workspace(Shape{8, 2});
-  Mat<double> y1(14, 16), y2(14, 16), r1(14, 16), r2(14, 16);
+  MatrixX<double> y1(14, 16), y2(14, 16), r1(14, 16), r2(14, 16);
   model.forward(p, x, y1, ws);
   rnn.forward(pr, x, r1, wsr);
   for (Index t = 5; t < 8; ++t) x.col(t * 2 + 1).setConstant(99.0);  // pad sequence 1 after 5 steps
@@ -114,9 +114,9 @@ TEST(Models, FinDwhAndRnnAllocateNothing) {
   const Shape s{90, 4};
   auto ws = net.make_workspace(s);
   auto wsr = rnn.make_workspace(s);
-  const Mat<double> x = random_input(42, s.cols(), 3);
-  Mat<double> y(14, s.cols()), dx(42, s.cols());
-  const Mat<double> dy = Mat<double>::Ones(14, s.cols());
+  const MatrixX<double> x = random_input(42, s.cols(), 3);
+  MatrixX<double> y(14, s.cols()), dx(42, s.cols());
+  const MatrixX<double> dy = MatrixX<double>::Ones(14, s.cols());
   net.forward(x, y, ws);
   rnn.forward(x, y, wsr);
   motiongen::test::AllocationCounter guard;

@@ -26,13 +26,13 @@ namespace {
 using test::random_input;
 
 TEST(Loss, MseAndMaskedMseGradients) {
-  const Mat<double> y = random_input(3, 8, 1), target = random_input(3, 8, 2);
-  Mat<double> dy(3, 8);
+  const MatrixX<double> y = random_input(3, 8, 1), target = random_input(3, 8, 2);
+  MatrixX<double> dy(3, 8);
   const double l = mse_loss<double>(y, target, dy);
   EXPECT_NEAR(l, (y - target).squaredNorm() / 24.0, 1e-14);
   const Eigen::VectorXd yf = Eigen::Map<const Eigen::VectorXd>(y.data(), 24);
   auto f = [&](const Eigen::VectorXd& v) {
-    return mse_loss<double>(Eigen::Map<const Mat<double>>(v.data(), 3, 8), target, no_input_grad<double>());
+    return mse_loss<double>(Eigen::Map<const MatrixX<double>>(v.data(), 3, 8), target, no_input_grad<double>());
   };
   EXPECT_LT(motiongen::test::relative_error(Eigen::Map<Eigen::VectorXd>(dy.data(), 24),
                                             motiongen::test::numerical_gradient(f, yf)), 1e-8);
@@ -45,22 +45,22 @@ TEST(Loss, MseAndMaskedMseGradients) {
   EXPECT_NEAR(lm, ref / (3 * 6), 1e-14);
   EXPECT_EQ(dy.col(5).norm() + dy.col(7).norm(), 0.0);
   auto fm = [&](const Eigen::VectorXd& v) {
-    return masked_mse_loss<double>(Eigen::Map<const Mat<double>>(v.data(), 3, 8), target, len, no_input_grad<double>());
+    return masked_mse_loss<double>(Eigen::Map<const MatrixX<double>>(v.data(), 3, 8), target, len, no_input_grad<double>());
   };
   EXPECT_LT(motiongen::test::relative_error(Eigen::Map<Eigen::VectorXd>(dy.data(), 24),
                                             motiongen::test::numerical_gradient(fm, yf)), 1e-8);
   EXPECT_THROW(masked_mse_loss<double>(y, target, std::vector<Index>{5, 1}, dy), Error);
-  EXPECT_THROW(mse_loss<double>(y, Mat<double>::Zero(3, 7), dy), Error);
+  EXPECT_THROW(mse_loss<double>(y, MatrixX<double>::Zero(3, 7), dy), Error);
 }
 
 TEST(Loss, L2AndMetrics) {
-  Vec<double> p(3), g = Vec<double>::Zero(3), mask(3);
+  VectorX<double> p(3), g = VectorX<double>::Zero(3), mask(3);
   p << 1, -2, 3;
   mask << 1, 0, 1;
   EXPECT_DOUBLE_EQ(l2_penalty(p, 0.5, g, &mask), 0.5 * 10.0);
   EXPECT_DOUBLE_EQ(g(1), 0.0);
   EXPECT_DOUBLE_EQ(g(2), 3.0);
-  Mat<double> y(1, 4), yh(1, 4);
+  MatrixX<double> y(1, 4), yh(1, 4);
   y << 1, 2, 3, 4;
   yh << 1, 2, 3, 4;
   EXPECT_DOUBLE_EQ(fit_index<double>(yh, y), 100.0);
@@ -70,7 +70,7 @@ TEST(Loss, L2AndMetrics) {
 }
 
 TEST(Optimizer, AdamFirstStepsByHand) {
-  Vec<double> p(2), g(2);
+  VectorX<double> p(2), g(2);
   p << 1.0, -1.0;
   g << 0.5, -2.0;
   Adam<double> adam(2);
@@ -82,29 +82,29 @@ TEST(Optimizer, AdamFirstStepsByHand) {
   adam.step(p, g, 0.1);
   EXPECT_NEAR(p(0), 0.8, 1e-7);
   // AdamW decays decoupled from the gradient; Adam's L2 goes through the moments.
-  Vec<double> pw = Vec<double>::Constant(1, 2.0), zero = Vec<double>::Zero(1);
+  VectorX<double> pw = VectorX<double>::Constant(1, 2.0), zero = VectorX<double>::Zero(1);
   auto adamw = Adam<double>::adamw(1, 0.1);
   adamw.step(pw, zero, 0.5);
   EXPECT_NEAR(pw(0), 2.0 - 0.5 * 0.1 * 2.0, 1e-12);
   // Frozen entries never move, even under weight decay.
-  Vec<double> pm(2), mask(2);
+  VectorX<double> pm(2), mask(2);
   pm << 1.0, 1.0;
   mask << 0.0, 1.0;
   adamw.reset();
   auto adamw2 = Adam<double>::adamw(2, 0.1);
-  adamw2.step(pm, Vec<double>::Ones(2), 0.1, &mask);
+  adamw2.step(pm, VectorX<double>::Ones(2), 0.1, &mask);
   EXPECT_EQ(pm(0), 1.0);
   EXPECT_LT(pm(1), 1.0);
   Sgd<double> sgd(1, {0.9, 0.0});
-  Vec<double> ps = Vec<double>::Zero(1);
-  sgd.step(ps, Vec<double>::Ones(1), 0.1);
-  sgd.step(ps, Vec<double>::Ones(1), 0.1);
+  VectorX<double> ps = VectorX<double>::Zero(1);
+  sgd.step(ps, VectorX<double>::Ones(1), 0.1);
+  sgd.step(ps, VectorX<double>::Ones(1), 0.1);
   EXPECT_NEAR(ps(0), -0.1 - 0.19, 1e-14);
-  EXPECT_THROW(adam.step(p, Vec<double>::Ones(3), 0.1), Error);
+  EXPECT_THROW(adam.step(p, VectorX<double>::Ones(3), 0.1), Error);
 }
 
 TEST(Optimizer, ClippingAndSchedules) {
-  Vec<double> g(2);
+  VectorX<double> g(2);
   g << 3.0, 4.0;
   EXPECT_DOUBLE_EQ(clip_grad_norm(g, 1.0), 5.0);
   EXPECT_NEAR(g.norm(), 1.0, 1e-15);
@@ -144,8 +144,8 @@ TEST(Training, SplitBatchesPackingEarlyStopping) {
   MiniBatches mbd(s1.train, 32, true);
   EXPECT_EQ(mbd.batches_per_epoch(), 2);
 
-  std::vector<Mat<double>> seqs{random_input(2, 3, 1), random_input(2, 5, 2)};
-  Mat<double> packed(2, 5 * 2);
+  std::vector<MatrixX<double>> seqs{random_input(2, 3, 1), random_input(2, 5, 2)};
+  MatrixX<double> packed(2, 5 * 2);
   std::vector<Index> lengths(2);
   const std::vector<Index> idx{0, 1};
   pack_sequences<double>(seqs, idx, packed, lengths);
@@ -177,12 +177,12 @@ TEST(Serialize, RoundTripAndClearErrorsLeaveModelUnchanged) {
   net.init(rng);
   net.layer().layer<0>().fit(net.params().head(84), random_input(42, 20, 3) * 5.0);
   save_params(path, net.layer(), net.params());
-  Vec<double> loaded;
+  VectorX<double> loaded;
   load_params(path, net.layer(), loaded);
   EXPECT_EQ((loaded - net.params()).norm(), 0.0);
   // float model from a double file (values converted).
   Sequential fnet(Standardize<float>(42), make_fin_dwh<float>());
-  Vec<float> pf;
+  VectorX<float> pf;
   load_params(path, fnet, pf);
   EXPECT_LT((pf.cast<double>() - net.params()).norm() / net.params().norm(), 1e-7);
 
@@ -195,7 +195,7 @@ TEST(Serialize, RoundTripAndClearErrorsLeaveModelUnchanged) {
     return p;
   };
   auto expect_error = [&](const std::string& p, const std::string& words) {
-    Vec<double> keep = Vec<double>::Constant(3, 7.0);
+    VectorX<double> keep = VectorX<double>::Constant(3, 7.0);
     try {
       load_params(p, net.layer(), keep);
       ADD_FAILURE() << "no error for " << p;
@@ -217,7 +217,7 @@ TEST(Serialize, RoundTripAndClearErrorsLeaveModelUnchanged) {
   Sequential other(Standardize<double>(42), make_fin_dwh<double>());
   const std::string other_path = (dir / "mlp.mgnn").string();
   const auto mlp = make_mlp<double>();
-  Vec<double> pm = Vec<double>::Zero(mlp.param_size());
+  VectorX<double> pm = VectorX<double>::Zero(mlp.param_size());
   save_params(other_path, mlp, pm);
   expect_error(other_path, "model mismatch");
   expect_error((dir / "does_not_exist").string(), "cannot open");
@@ -225,8 +225,8 @@ TEST(Serialize, RoundTripAndClearErrorsLeaveModelUnchanged) {
 }
 
 /// Simulates y = G u for a SISO G from rest with the direct form (test-local, independent).
-Mat<double> simulate(const std::vector<double>& b, const std::vector<double>& a, const Mat<double>& u, Shape s) {
-  Mat<double> y = Mat<double>::Zero(1, s.cols());
+MatrixX<double> simulate(const std::vector<double>& b, const std::vector<double>& a, const MatrixX<double>& u, Shape s) {
+  MatrixX<double> y = MatrixX<double>::Zero(1, s.cols());
   for (Index bb = 0; bb < s.batch; ++bb)
     for (Index t = 0; t < s.steps; ++t) {
       double acc = 0;
@@ -245,14 +245,14 @@ TEST(Network, ThreadsShareOneParameterVector) {
   Rng rng(4);
   net.init(rng);
   const Shape s{20, 3};
-  const Mat<double> x1 = random_input(42, s.cols(), 1), x2 = random_input(42, s.cols(), 2);
-  Mat<double> y1(14, s.cols()), y2(14, s.cols()), r1(14, s.cols()), r2(14, s.cols());
+  const MatrixX<double> x1 = random_input(42, s.cols(), 1), x2 = random_input(42, s.cols(), 2);
+  MatrixX<double> y1(14, s.cols()), y2(14, s.cols()), r1(14, s.cols()), r2(14, s.cols());
   {
     auto ws = net.make_workspace(s);
     net.forward(x1, r1, ws);
     net.forward(x2, r2, ws);
   }
-  auto run = [&](const Mat<double>& x, Mat<double>& y) {
+  auto run = [&](const MatrixX<double>& x, MatrixX<double>& y) {
     auto ws = net.make_workspace(s);
     for (int k = 0; k < 20; ++k) net.forward(x, y, ws);
   };
@@ -266,8 +266,8 @@ TEST(Network, ThreadsShareOneParameterVector) {
 TEST(Training, MlpWithMiniBatchesValidationAndEarlyStopping) {
   // y = [sin(2 x0) + 0.5 x1^2; x0 x1] on 600 samples; 20 % validation.
   const Index n = 600;
-  const Mat<double> x = random_input(2, n, 1);
-  Mat<double> y(2, n);
+  const MatrixX<double> x = random_input(2, n, 1);
+  MatrixX<double> y(2, n);
   for (Index j = 0; j < n; ++j) {
     y(0, j) = std::sin(2 * x(0, j)) + 0.5 * x(1, j) * x(1, j);
     y(1, j) = x(0, j) * x(1, j);
@@ -277,7 +277,7 @@ TEST(Training, MlpWithMiniBatchesValidationAndEarlyStopping) {
   Network net(Sequential(Standardize<double>(2), Linear<double>(2, 32), Tanh<double>(32), Linear<double>(32, 32),
                          Tanh<double>(32), Linear<double>(32, 2)));
   net.init(rng);
-  Mat<double> xt(2, static_cast<Index>(split.train.size()));
+  MatrixX<double> xt(2, static_cast<Index>(split.train.size()));
   gather_columns<double>(x, split.train, xt);
   net.layer().layer<0>().fit(net.params().head(4), xt);
   const Index batch = 32;
@@ -285,14 +285,14 @@ TEST(Training, MlpWithMiniBatchesValidationAndEarlyStopping) {
   auto ws = net.make_workspace(Shape{1, batch});
   const auto nv = static_cast<Index>(split.validation.size());
   auto wsv = net.make_workspace(Shape{1, nv});
-  Mat<double> xb(2, batch), yb(2, batch), yhat(2, batch), dy(2, batch);
-  Mat<double> xv(2, nv), yv(2, nv), yhv(2, nv);
+  MatrixX<double> xb(2, batch), yb(2, batch), yhat(2, batch), dy(2, batch);
+  MatrixX<double> xv(2, nv), yv(2, nv), yhv(2, nv);
   gather_columns<double>(x, split.validation, xv);
   gather_columns<double>(y, split.validation, yv);
   Adam<double> adam(net.param_size());
-  const Vec<double> mask = net.trainable_mask();
+  const VectorX<double> mask = net.trainable_mask();
   EarlyStopping stop(15, 1e-6);
-  Vec<double> best = net.params();
+  VectorX<double> best = net.params();
   Stopwatch sw;
   double first_val = 0;
   int epoch = 0;
@@ -328,13 +328,13 @@ TEST(Training, RaggedSequencesWithMaskedLoss) {
   // Sequences of 20-30 steps from a Wiener system (LTI -> tanh), learned by a DWH-style branch
   // on padded time-major batches; padded steps must not matter.
   Rng rng(5);
-  std::vector<Mat<double>> inputs, targets;
+  std::vector<MatrixX<double>> inputs, targets;
   for (int k = 0; k < 24; ++k) {
     const Index len = 20 + static_cast<Index>(rng.uniform_index(11));
-    Mat<double> u(2, len);
+    MatrixX<double> u(2, len);
     rng.fill_uniform(u, -1.5, 1.5);
     const Shape s{len, 1};
-    const Mat<double> v = simulate({0.5, 0.2}, {-0.6}, u.row(0), s) + simulate({0.3}, {-0.3}, u.row(1), s);
+    const MatrixX<double> v = simulate({0.5, 0.2}, {-0.6}, u.row(0), s) + simulate({0.3}, {-0.3}, u.row(1), s);
     inputs.push_back(u);
     targets.push_back(v.array().tanh().matrix());
   }
@@ -342,7 +342,7 @@ TEST(Training, RaggedSequencesWithMaskedLoss) {
   Network net(make_dwh_branch<double>(2, 3, 12, 1, 2, 2));
   net.init(rng);
   auto ws = net.make_workspace(Shape{T, B});
-  Mat<double> xb(2, T * B), yb(1, T * B), yhat(1, T * B), dy(1, T * B);
+  MatrixX<double> xb(2, T * B), yb(1, T * B), yhat(1, T * B), dy(1, T * B);
   std::vector<Index> lengths(static_cast<std::size_t>(B)), lengths_y(static_cast<std::size_t>(B));
   std::vector<Index> all(24);
   std::iota(all.begin(), all.end(), Index{0});
@@ -376,13 +376,13 @@ TEST(Learning, RecoversKnownSecondOrderSystem) {
   // G(q) = (0.2 + 0.1 q^-1) / (1 - 1.5 q^-1 + 0.7 q^-2): poles at radius sqrt(0.7).
   const std::vector<double> b_true{0.2, 0.1}, a_true{-1.5, 0.7};
   const Shape s{200, 4};
-  const Mat<double> u = random_input(1, s.cols(), 1);
-  const Mat<double> y = simulate(b_true, a_true, u, s);
+  const MatrixX<double> u = random_input(1, s.cols(), 1);
+  const MatrixX<double> y = simulate(b_true, a_true, u, s);
   Network net(Lti<double>(1, 1, 2, 2));
   Rng rng(2);
   net.init(rng);
   auto ws = net.make_workspace(s);
-  Mat<double> yhat(1, s.cols()), dy(1, s.cols());
+  MatrixX<double> yhat(1, s.cols()), dy(1, s.cols());
   Adam<double> adam(net.param_size());
   double loss = 0;
   for (int it = 0; it < 3000; ++it) {
@@ -392,7 +392,7 @@ TEST(Learning, RecoversKnownSecondOrderSystem) {
     net.backward(ws, dy);
     adam.step(net.params(), net.grads(), it < 2000 ? 1e-2 : 1e-3);
   }
-  const Vec<double>& p = net.params();
+  const VectorX<double>& p = net.params();
   std::printf("[learning] 2nd order: b = %.5f %.5f, a = %.5f %.5f (true 0.2 0.1 -1.5 0.7), mse %.2e\n", p(0), p(1), p(2),
               p(3), loss);
   EXPECT_NEAR(p(0), 0.2, 1e-6);
@@ -407,7 +407,7 @@ TEST(Learning, FitsSimulatedWienerHammerstein) {
   const Shape s{400, 2};
   auto make_signal = [&](std::uint64_t seed) {
     Rng r(seed);
-    Mat<double> u(1, s.cols());
+    MatrixX<double> u(1, s.cols());
     // Piecewise-constant random levels: rich in amplitude, like a random-phase multisine is.
     for (Index bb = 0; bb < s.batch; ++bb) {
       double level = 0;
@@ -418,20 +418,20 @@ TEST(Learning, FitsSimulatedWienerHammerstein) {
     }
     return u;
   };
-  auto wh = [&](const Mat<double>& u) {
-    Mat<double> v = simulate({0.3}, {-0.7}, u, s);
+  auto wh = [&](const MatrixX<double>& u) {
+    MatrixX<double> v = simulate({0.3}, {-0.7}, u, s);
     v = v.array().unaryExpr([](double e) { return std::tanh(2.0 * e); });
     return simulate({0.4, 0.2}, {-0.9, 0.2}, v, s);
   };
-  const Mat<double> u = make_signal(1), y = wh(u);
-  const Mat<double> u_test = make_signal(2), y_test = wh(u_test);
+  const MatrixX<double> u = make_signal(1), y = wh(u);
+  const MatrixX<double> u_test = make_signal(2), y_test = wh(u_test);
   // dynoNet's WH structure: G(1 -> 4) -> F(4 -> 12 -> 4, tanh) -> G(4 -> 1).
   Network net(Sequential(Lti<double>(1, 4, 2, 2), Linear<double>(4, 12), Tanh<double>(12), Linear<double>(12, 4),
                          Lti<double>(4, 1, 3, 2)));
   Rng rng(3);
   net.init(rng);
   auto ws = net.make_workspace(s);
-  Mat<double> yhat(1, s.cols()), dy(1, s.cols());
+  MatrixX<double> yhat(1, s.cols()), dy(1, s.cols());
   Adam<double> adam(net.param_size());
   for (int it = 0; it < 2500; ++it) {
     net.forward(u, yhat, ws);

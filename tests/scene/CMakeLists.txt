@@ -1,3 +1,5 @@
 if(TARGET motiongen_scene)
-  motiongen_add_test_module(scene SOURCES test_scene_file.cpp test_mesh_fill.cpp LIBS motiongen_scene)
+  motiongen_add_test_module(scene LIBS motiongen_scene)
+else()
+  motiongen_skip_module("nlohmann/json missing (Debian nlohmann-json3-dev)")
 endif()

@@ -1,48 +1,98 @@
-// Global operator new/delete replacements that count allocations per thread.
+// Per-thread allocation counting at the C allocator (see alloc_counter.hpp).
 #include "alloc_counter.hpp"
 
+#include <Eigen/Core>
+#include <cerrno>
 #include <cstdlib>
-#include <new>
+#include <cstring>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define MOTIONGEN_ALLOC_HOOKS 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MOTIONGEN_ALLOC_HOOKS 1
+#endif
+#endif
 
 namespace {
+// Initial-exec TLS in the executable: reading it never allocates, so malloc may touch it.
 thread_local std::size_t g_allocations = 0;
-
-void* counted_alloc(std::size_t size, std::size_t align) {
-  ++g_allocations;
-  if (size == 0) size = 1;
-  void* p = nullptr;
-  if (align <= alignof(std::max_align_t)) {
-    p = std::malloc(size);
-  } else {
-    const std::size_t rounded = (size + align - 1) / align * align;
-    p = std::aligned_alloc(align, rounded);
-  }
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
 }  // namespace
 
-namespace motiongen::test {
-std::size_t allocation_count() { return g_allocations; }
-}  // namespace motiongen::test
+#if defined(MOTIONGEN_ALLOC_HOOKS)
+// ASan replaces malloc and operator new; its hook sees every allocation it serves.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                          void (*free_hook)(const volatile void*));
+namespace {
+void on_malloc(const volatile void*, std::size_t) { ++g_allocations; }
+void on_free(const volatile void*) {}
+const bool g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free) != 0;
+}  // namespace
+bool motiongen::test::counts_c_allocations() { return g_hooks_installed; }
 
-void* operator new(std::size_t size) { return counted_alloc(size, 0); }
-void* operator new[](std::size_t size) { return counted_alloc(size, 0); }
-void* operator new(std::size_t size, std::align_val_t a) { return counted_alloc(size, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t size, std::align_val_t a) { return counted_alloc(size, static_cast<std::size_t>(a)); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try { return counted_alloc(size, 0); } catch (...) { return nullptr; }
+#elif defined(__GLIBC__)
+// glibc's own entry points, exported for exactly this use (interposing malloc in a program).
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t size) {
+  ++g_allocations;
+  return __libc_malloc(size);
 }
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try { return counted_alloc(size, 0); } catch (...) { return nullptr; }
+void* calloc(std::size_t n, std::size_t size) {
+  ++g_allocations;
+  return __libc_calloc(n, size);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void* realloc(void* p, std::size_t size) {
+  ++g_allocations;
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t align, std::size_t size) {
+  ++g_allocations;
+  return __libc_memalign(align, size);
+}
+void* aligned_alloc(std::size_t align, std::size_t size) {
+  ++g_allocations;
+  return __libc_memalign(align, size);
+}
+int posix_memalign(void** out, std::size_t align, std::size_t size) {
+  if (align < sizeof(void*) || (align & (align - 1)) != 0) return EINVAL;
+  ++g_allocations;
+  void* p = __libc_memalign(align, size);
+  if (p == nullptr && size != 0) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void free(void* p) { __libc_free(p); }
+}  // extern "C"
+bool motiongen::test::counts_c_allocations() { return true; }
+
+#else
+bool motiongen::test::counts_c_allocations() { return false; }
+#endif
+
+namespace motiongen::test {
+
+std::size_t allocation_count() { return g_allocations; }
+
+AllocationCounter::AllocationCounter(Mode mode)
+    : start_(allocation_count()), restore_eigen_(mode == kForbidEigenMalloc), eigen_was_allowed_(true) {
+#if defined(EIGEN_RUNTIME_NO_MALLOC)
+  if (restore_eigen_) {
+    eigen_was_allowed_ = Eigen::internal::is_malloc_allowed();
+    Eigen::internal::set_is_malloc_allowed(false);
+  }
+#endif
+}
+
+AllocationCounter::~AllocationCounter() {
+#if defined(EIGEN_RUNTIME_NO_MALLOC)
+  if (restore_eigen_) Eigen::internal::set_is_malloc_allowed(eigen_was_allowed_);
+#endif
+}
+
+}  // namespace motiongen::test

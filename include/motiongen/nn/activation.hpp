@@ -68,7 +68,7 @@ class Elementwise {
   using Scalar = S;
 
   struct Workspace {
-    Mat<S> deriv;  // f'(x), filled by forward
+    MatrixX<S> deriv;  // f'(x), filled by forward
   };
 
   explicit Elementwise(Index n, Fn fn = {}) : n_(n), fn_(fn) {
@@ -78,7 +78,7 @@ class Elementwise {
   [[nodiscard]] Index input_size() const { return n_; }
   [[nodiscard]] Index output_size() const { return n_; }
   [[nodiscard]] Index param_size() const { return 0; }
-  [[nodiscard]] Workspace make_workspace(Shape shape) const { return Workspace{Mat<S>(n_, shape.cols())}; }
+  [[nodiscard]] Workspace make_workspace(Shape shape) const { return Workspace{MatrixX<S>(n_, shape.cols())}; }
   // Constants of the function (ELU's alpha, the affine map) are structure: they go into save
   // files' model description so a file made for other constants is refused.
   [[nodiscard]] std::string describe() const {

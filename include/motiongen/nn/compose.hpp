@@ -105,8 +105,8 @@ class Sequential {
 
   struct Workspace {
     std::tuple<typename Ls::Workspace...> layers;
-    std::array<Mat<S>, kN - 1> acts;   // output of layer i (input of layer i+1)
-    std::array<Mat<S>, kN - 1> grads;  // dL/d acts[i]
+    std::array<MatrixX<S>, kN - 1> acts;   // output of layer i (input of layer i+1)
+    std::array<MatrixX<S>, kN - 1> grads;  // dL/d acts[i]
     Index cols = 0;
   };
 
@@ -212,8 +212,8 @@ class Parallel {
 
   struct Workspace {
     std::tuple<typename Ls::Workspace...> layers;
-    Mat<S> dx_tmp;   // one branch's dL/dx before it is added
-    Mat<S> y_tmp;    // one branch's output before it is added (Sum only)
+    MatrixX<S> dx_tmp;   // one branch's dL/dx before it is added
+    MatrixX<S> y_tmp;    // one branch's output before it is added (Sum only)
     Index cols = 0;
   };
 
@@ -244,8 +244,8 @@ class Parallel {
 
   [[nodiscard]] Workspace make_workspace(Shape shape) const {
     Workspace ws{std::apply([&](const auto&... l) { return std::make_tuple(l.make_workspace(shape)...); }, layers_),
-                 Mat<S>(input_size(), kN > 1 ? shape.cols() : 0),
-                 Mat<S>(kSumOutputs && kN > 1 ? output_size() : 0, kSumOutputs && kN > 1 ? shape.cols() : 0),
+                 MatrixX<S>(input_size(), kN > 1 ? shape.cols() : 0),
+                 MatrixX<S>(kSumOutputs && kN > 1 ? output_size() : 0, kSumOutputs && kN > 1 ? shape.cols() : 0),
                  shape.cols()};
     return ws;
   }

@@ -30,17 +30,16 @@
 
 namespace motiongen::nn {
 
-template <class S> using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
-template <class S> using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+// Matrices and vectors are core/types.hpp's MatrixX<S> and VectorX<S>, as everywhere else.
 /// Read-only matrix argument (binds to matrices, Maps and row/column blocks without a copy).
-template <class S> using ConstMatRef = Eigen::Ref<const Mat<S>, 0, Eigen::OuterStride<>>;
+template <class S> using ConstMatRef = Eigen::Ref<const MatrixX<S>, 0, Eigen::OuterStride<>>;
 /// Writable matrix argument (binds to matrices, Maps and blocks; never copies).
-template <class S> using MatRef = Eigen::Ref<Mat<S>, 0, Eigen::OuterStride<>>;
+template <class S> using MatRef = Eigen::Ref<MatrixX<S>, 0, Eigen::OuterStride<>>;
 /// A layer's slice of the flat parameter vector (read-only) and of the gradient (writable).
-template <class S> using ParamsIn = Eigen::Ref<const Vec<S>>;
-template <class S> using ParamsOut = Eigen::Ref<Vec<S>>;
+template <class S> using ParamsIn = Eigen::Ref<const VectorX<S>>;
+template <class S> using ParamsOut = Eigen::Ref<VectorX<S>>;
 /// A view of a matrix that backward reads again (layers store this, not a copy).
-template <class S> using ConstMatView = Eigen::Map<const Mat<S>, 0, Eigen::OuterStride<>>;
+template <class S> using ConstMatView = Eigen::Map<const MatrixX<S>, 0, Eigen::OuterStride<>>;
 
 /// Shape of the batch a workspace is sized for: `steps` time steps of `batch` sequences
 /// (columns = steps * batch). Static data is steps = 1, batch = number of samples.
@@ -53,12 +52,12 @@ struct Shape {
 
 /// "No input gradient wanted" for `dx`, "no parameter gradient wanted" for `dparams`.
 template <class S>
-Eigen::Map<Mat<S>> no_input_grad() {
-  return Eigen::Map<Mat<S>>(nullptr, 0, 0);
+Eigen::Map<MatrixX<S>> no_input_grad() {
+  return Eigen::Map<MatrixX<S>>(nullptr, 0, 0);
 }
 template <class S>
-Eigen::Map<Vec<S>> no_param_grad() {
-  return Eigen::Map<Vec<S>>(nullptr, 0);
+Eigen::Map<VectorX<S>> no_param_grad() {
+  return Eigen::Map<VectorX<S>>(nullptr, 0);
 }
 
 /// A layer: sizes, initialization, forward, backward into a workspace, a description for save

@@ -13,6 +13,7 @@
 #include <new>
 #include <string>
 
+#include "motiongen/nn/gemm.hpp"
 #include "motiongen/nn/layer.hpp"
 
 namespace motiongen::nn {
@@ -27,6 +28,8 @@ class Linear {
   struct Workspace {
     Index cols = 0;
     ConstMatView<S> x{nullptr, 0, 0, Eigen::OuterStride<>(1)};  // forward's input, read by backward
+    // Packing buffers of the three products (gemm.hpp): y = W x, dW += dy xᵀ, dx = Wᵀ dy.
+    GemmBuffers<S> y_wx, dw_dyx, dx_wdy;
   };
 
   Linear(Index in, Index out, Init init = Init::kPyTorch) : in_(in), out_(out), init_(init) {
@@ -36,7 +39,11 @@ class Linear {
   [[nodiscard]] Index input_size() const { return in_; }
   [[nodiscard]] Index output_size() const { return out_; }
   [[nodiscard]] Index param_size() const { return out_ * in_ + out_; }
-  [[nodiscard]] Workspace make_workspace(Shape shape) const { return Workspace{shape.cols(), {nullptr, 0, 0, Eigen::OuterStride<>(1)}}; }
+  [[nodiscard]] Workspace make_workspace(Shape shape) const {
+    const Index n = shape.cols();
+    return Workspace{n, {nullptr, 0, 0, Eigen::OuterStride<>(1)}, GemmBuffers<S>(out_, n, in_),
+                     GemmBuffers<S>(out_, in_, n), GemmBuffers<S>(in_, n, out_)};
+  }
   [[nodiscard]] std::string describe() const { return motiongen::detail::concat("Linear(", in_, ",", out_, ")"); }
 
   void init(ParamsOut<S> p, Rng& rng) const {
@@ -68,10 +75,10 @@ class Linear {
 
   void forward(ParamsIn<S> p, ConstMatRef<S> x, MatRef<S> y, Workspace& ws) const {
     detail::check_forward<S>("Linear", in_, out_, param_size(), ws.cols, p, x, y);
-    const Eigen::Map<const Mat<S>> w(p.data(), out_, in_);
+    const Eigen::Map<const MatrixX<S>> w(p.data(), out_, in_);
     const auto b = p.tail(out_);
-    y.noalias() = w * x;
-    y.colwise() += b;
+    y.colwise() = b;
+    ws.y_wx.accumulate(w, x, y);
     new (&ws.x) ConstMatView<S>(x.data(), x.rows(), x.cols(), Eigen::OuterStride<>(x.outerStride()));
   }
 
@@ -79,13 +86,16 @@ class Linear {
                 ParamsOut<S> dp) const {
     detail::check_backward<S>("Linear", in_, out_, param_size(), ws.cols, p, dy, dx, dx_row, dp);
     check(ws.x.data() != nullptr, "Linear::backward: no forward pass recorded in this workspace");
-    const Eigen::Map<const Mat<S>> w(p.data(), out_, in_);
+    const Eigen::Map<const MatrixX<S>> w(p.data(), out_, in_);
     if (dp.size() != 0) {
-      Eigen::Map<Mat<S>> dw(dp.data(), out_, in_);
-      dw.noalias() += dy * ws.x.transpose();
+      Eigen::Map<MatrixX<S>> dw(dp.data(), out_, in_);
+      ws.dw_dyx.accumulate(dy, ws.x.transpose(), dw);
       dp.tail(out_) += dy.rowwise().sum();
     }
-    if (dx.size() != 0) dx.noalias() = w.middleCols(dx_row, dx.rows()).transpose() * dy;
+    if (dx.size() != 0) {
+      dx.setZero();
+      ws.dx_wdy.accumulate(w.middleCols(dx_row, dx.rows()).transpose(), dy, dx);
+    }
   }
 
   void trainable(ParamsOut<S> mask) const { mask.setOnes(); }

@@ -64,7 +64,7 @@ S masked_mse_loss(ConstMatRef<S> y, ConstMatRef<S> target, std::span<const Index
 
 /// lambda * ||params||^2 over trainable entries (mask 1); adds its gradient into `grads`.
 template <class S>
-S l2_penalty(const Vec<S>& params, S lambda, Vec<S>& grads, const Vec<S>* mask = nullptr) {
+S l2_penalty(const VectorX<S>& params, S lambda, VectorX<S>& grads, const VectorX<S>* mask = nullptr) {
   check_size(grads.size(), params.size(), "l2_penalty gradient");
   if (mask != nullptr) check_size(mask->size(), params.size(), "l2_penalty mask");
   S sum = 0;

@@ -95,16 +95,16 @@ class Lti {
 
   struct Workspace {
     Index steps = 0, batch = 0;
-    Mat<S> u;       // (T*B) x I: the input, one contiguous column per channel
-    Mat<S> base;    // B x I: first input value per sequence (steady state) or 0 (rest)
-    Mat<S> ycomp;   // (T*B) x (O*I): each pair's rest response to u - base
-    Mat<S> yt;      // (T*B) x O
-    Mat<S> gain;    // O x I steady-state gains
-    Mat<S> dyt;     // (T*B) x O
-    Vec<S> z;       // T*B: adjoint of one pair
-    Mat<S> dut;     // (T*B) x I
-    Mat<S> dbase;   // B x I
-    Mat<S> sum_dy;  // B x O: dL/dy summed over time (steady-state gain path)
+    MatrixX<S> u;       // (T*B) x I: the input, one contiguous column per channel
+    MatrixX<S> base;    // B x I: first input value per sequence (steady state) or 0 (rest)
+    MatrixX<S> ycomp;   // (T*B) x (O*I): each pair's rest response to u - base
+    MatrixX<S> yt;      // (T*B) x O
+    MatrixX<S> gain;    // O x I steady-state gains
+    MatrixX<S> dyt;     // (T*B) x O
+    VectorX<S> z;       // T*B: adjoint of one pair
+    MatrixX<S> dut;     // (T*B) x I
+    MatrixX<S> dbase;   // B x I
+    MatrixX<S> sum_dy;  // B x O: dL/dy summed over time (steady-state gain path)
     bool has_forward = false;
   };
 
@@ -119,7 +119,7 @@ class Lti {
   }
 
   /// A fixed (frozen, parameter-free) block with the given coefficients in the layout above.
-  static Lti fixed(Index in, Index out, const Vec<double>& b, const Vec<double>& a, Index n_b, Index n_a,
+  static Lti fixed(Index in, Index out, const VectorX<double>& b, const VectorX<double>& a, Index n_b, Index n_a,
                    Index n_k = 0, InitialState initial = InitialState::kRest) {
     Lti l(in, out, n_b, n_a, n_k, initial);
     check_size(b.size(), in * out * n_b, "Lti::fixed numerator coefficients");
@@ -135,7 +135,7 @@ class Lti {
   /// Discrete integrator per channel, y[t] = y[t-1] + ts u[t] (dynoNet's cumsum * Ts), from rest.
   static Lti integrator(Index channels, double ts) {
     check_positive(ts, "Lti::integrator sample time");
-    Vec<double> b = Vec<double>::Zero(channels * channels), a = Vec<double>::Zero(channels * channels);
+    VectorX<double> b = VectorX<double>::Zero(channels * channels), a = VectorX<double>::Zero(channels * channels);
     for (Index c = 0; c < channels; ++c) {
       b(c * channels + c) = ts;
       a(c * channels + c) = -1.0;
@@ -175,10 +175,10 @@ class Lti {
     ws.steps = s.steps;
     ws.batch = s.batch;
     ws.u.resize(n, in_);
-    ws.base = Mat<S>::Zero(s.batch, in_);
+    ws.base = MatrixX<S>::Zero(s.batch, in_);
     ws.ycomp.resize(n, out_ * in_);
     ws.yt.resize(n, out_);
-    ws.gain = Mat<S>::Zero(out_, in_);
+    ws.gain = MatrixX<S>::Zero(out_, in_);
     ws.dyt.resize(n, out_);
     ws.z.resize(n);
     ws.dut.resize(n, in_);
@@ -402,7 +402,7 @@ class Lti {
   InitialState initial_;
   double init_range_;
   bool is_fixed_ = false;
-  Vec<S> fixed_;
+  VectorX<S> fixed_;
 };
 
 static_assert(Layer<Lti<double>>);
@@ -410,7 +410,7 @@ static_assert(Layer<Lti<float>>);
 
 /// Stability reports of every LTI block inside a (composed) layer, in order.
 template <Layer L>
-std::vector<LtiStability> stability_report(const L& layer, const Vec<typename L::Scalar>& params, double margin = 0.0) {
+std::vector<LtiStability> stability_report(const L& layer, const VectorX<typename L::Scalar>& params, double margin = 0.0) {
   check_size(params.size(), layer.param_size(), "stability_report parameters");
   std::vector<LtiStability> out;
   for_each_leaf(layer, 0, [&](const auto& leaf, Index offset) {

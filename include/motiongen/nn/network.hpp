@@ -21,7 +21,7 @@ class Network {
   using Workspace = typename L::Workspace;
 
   explicit Network(L layer)
-      : layer_(std::move(layer)), params_(Vec<S>::Zero(layer_.param_size())), grads_(Vec<S>::Zero(layer_.param_size())) {}
+      : layer_(std::move(layer)), params_(VectorX<S>::Zero(layer_.param_size())), grads_(VectorX<S>::Zero(layer_.param_size())) {}
 
   /// Initializes every parameter from `rng` (each layer's own scheme).
   void init(Rng& rng) { layer_.init(params_, rng); }
@@ -29,10 +29,10 @@ class Network {
   [[nodiscard]] const L& layer() const { return layer_; }
   /// Mutable access for runtime switches such as Frozen::set_frozen (not for resizing).
   [[nodiscard]] L& layer() { return layer_; }
-  [[nodiscard]] Vec<S>& params() { return params_; }
-  [[nodiscard]] const Vec<S>& params() const { return params_; }
-  [[nodiscard]] Vec<S>& grads() { return grads_; }
-  [[nodiscard]] const Vec<S>& grads() const { return grads_; }
+  [[nodiscard]] VectorX<S>& params() { return params_; }
+  [[nodiscard]] const VectorX<S>& params() const { return params_; }
+  [[nodiscard]] VectorX<S>& grads() { return grads_; }
+  [[nodiscard]] const VectorX<S>& grads() const { return grads_; }
   [[nodiscard]] Index param_size() const { return layer_.param_size(); }
   [[nodiscard]] Index input_size() const { return layer_.input_size(); }
   [[nodiscard]] Index output_size() const { return layer_.output_size(); }
@@ -53,16 +53,16 @@ class Network {
   void zero_grad() { grads_.setZero(); }
 
   /// 1 for every parameter an optimizer may change, 0 for frozen ones.
-  [[nodiscard]] Vec<S> trainable_mask() const {
-    Vec<S> m(param_size());
+  [[nodiscard]] VectorX<S> trainable_mask() const {
+    VectorX<S> m(param_size());
     layer_.trainable(m);
     return m;
   }
 
  private:
   L layer_;
-  Vec<S> params_;
-  Vec<S> grads_;
+  VectorX<S> params_;
+  VectorX<S> grads_;
 };
 
 }  // namespace motiongen::nn

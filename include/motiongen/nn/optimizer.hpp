@@ -16,7 +16,7 @@ namespace motiongen::nn {
 
 /// Scales `grads` so that its Euclidean norm is at most `max_norm`; returns the norm before.
 template <class S>
-S clip_grad_norm(Vec<S>& grads, S max_norm) {
+S clip_grad_norm(VectorX<S>& grads, S max_norm) {
   check_positive(max_norm, "clip_grad_norm max_norm");
   const S norm = grads.norm();
   check(std::isfinite(static_cast<double>(norm)), "clip_grad_norm: gradient is not finite");
@@ -26,7 +26,7 @@ S clip_grad_norm(Vec<S>& grads, S max_norm) {
 
 namespace detail {
 template <class S>
-void check_step(const Vec<S>& p, const Vec<S>& g, const Vec<S>* mask, Index n, double lr) {
+void check_step(const VectorX<S>& p, const VectorX<S>& g, const VectorX<S>* mask, Index n, double lr) {
   check(p.size() == n && g.size() == n, "optimizer: parameters (", p.size(), ") and gradient (", g.size(),
         ") must have the size the optimizer was made for (", n, ")");
   check(mask == nullptr || mask->size() == n, "optimizer: trainable mask has size ", mask ? mask->size() : 0,
@@ -42,9 +42,9 @@ class Sgd {
     double momentum = 0.0;
     double weight_decay = 0.0;  // L2 coupled into the gradient
   };
-  explicit Sgd(Index n, Options opt = {}) : opt_(opt), velocity_(Vec<S>::Zero(n)) {}
+  explicit Sgd(Index n, Options opt = {}) : opt_(opt), velocity_(VectorX<S>::Zero(n)) {}
 
-  void step(Vec<S>& params, const Vec<S>& grads, double lr, const Vec<S>* mask = nullptr) {
+  void step(VectorX<S>& params, const VectorX<S>& grads, double lr, const VectorX<S>* mask = nullptr) {
     detail::check_step(params, grads, mask, velocity_.size(), lr);
     for (Index k = 0; k < params.size(); ++k) {
       if (mask != nullptr && (*mask)(k) == S(0)) continue;
@@ -57,7 +57,7 @@ class Sgd {
 
  private:
   Options opt_;
-  Vec<S> velocity_;
+  VectorX<S> velocity_;
 };
 
 template <class S = double>
@@ -71,7 +71,7 @@ class Adam {
     bool decoupled = false;     // true = AdamW
   };
 
-  explicit Adam(Index n, Options opt = {}) : opt_(opt), m_(Vec<S>::Zero(n)), v_(Vec<S>::Zero(n)) {
+  explicit Adam(Index n, Options opt = {}) : opt_(opt), m_(VectorX<S>::Zero(n)), v_(VectorX<S>::Zero(n)) {
     check(opt.beta1 >= 0 && opt.beta1 < 1 && opt.beta2 >= 0 && opt.beta2 < 1, "Adam: betas must lie in [0, 1), got ",
           opt.beta1, ", ", opt.beta2);
     check_positive(opt.eps, "Adam eps");
@@ -85,7 +85,7 @@ class Adam {
     return Adam(n, o);
   }
 
-  void step(Vec<S>& params, const Vec<S>& grads, double lr, const Vec<S>* mask = nullptr) {
+  void step(VectorX<S>& params, const VectorX<S>& grads, double lr, const VectorX<S>* mask = nullptr) {
     detail::check_step(params, grads, mask, m_.size(), lr);
     ++t_;
     const double bc1 = 1.0 - std::pow(opt_.beta1, static_cast<double>(t_));
@@ -112,7 +112,7 @@ class Adam {
 
  private:
   Options opt_;
-  Vec<S> m_, v_;
+  VectorX<S> m_, v_;
   long t_ = 0;
 };
 

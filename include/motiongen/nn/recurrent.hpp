@@ -25,10 +25,10 @@ class Recurrent {
   struct Workspace {
     Index steps = 0, batch = 0;
     std::vector<typename Cell::Workspace> cells;  // one per step
-    Mat<S> cell_in;   // (nx + nh) x (T*B): [x_t; h_{t-1}] per step
-    Mat<S> cell_out;  // (ny + nh) x (T*B): [y_t; h_t] per step
-    Mat<S> d_out;     // (ny + nh) x B
-    Mat<S> d_in;      // (nx + nh) x B
+    MatrixX<S> cell_in;   // (nx + nh) x (T*B): [x_t; h_{t-1}] per step
+    MatrixX<S> cell_out;  // (ny + nh) x (T*B): [y_t; h_t] per step
+    MatrixX<S> d_out;     // (ny + nh) x B
+    MatrixX<S> d_in;      // (nx + nh) x B
   };
 
   /// `state_size` of the cell's input and output rows are the hidden state (the last rows).

@@ -71,7 +71,7 @@ F get_float(const unsigned char* p) {
 
 /// Encodes `params` of a model described by `description` (Layer::describe()).
 template <class S>
-std::vector<unsigned char> encode_params(const std::string& description, const Vec<S>& params) {
+std::vector<unsigned char> encode_params(const std::string& description, const VectorX<S>& params) {
   static_assert(sizeof(S) == 4 || sizeof(S) == 8, "encode_params: float or double only");
   std::vector<unsigned char> out(detail::kParamsMagic, detail::kParamsMagic + 8);
   detail::put_uint<std::uint32_t>(out, kParamsFormatVersion);
@@ -88,7 +88,7 @@ std::vector<unsigned char> encode_params(const std::string& description, const V
 /// checking everything; `source` names the file in messages. `params` is untouched on error.
 template <class S>
 void decode_params(const std::vector<unsigned char>& in, const std::string& description, Index expected_count,
-                   Vec<S>& params, const std::string& source) {
+                   VectorX<S>& params, const std::string& source) {
   const std::size_t n = in.size();
   check(n >= 8 && std::memcmp(in.data(), detail::kParamsMagic, 8) == 0, source,
         ": not a motiongen parameter file (magic 'MGNNPAR' missing)");
@@ -111,7 +111,7 @@ void decode_params(const std::vector<unsigned char>& in, const std::string& desc
         ": checksum mismatch (file corrupted)");
   check(desc == description, source, ": model mismatch: file holds '", desc, "', model is '", description, "'");
   check(static_cast<Index>(count) == expected_count, source, ": holds ", count, " parameters, model has ", expected_count);
-  Vec<S> values(static_cast<Index>(count));
+  VectorX<S> values(static_cast<Index>(count));
   for (std::size_t k = 0; k < count; ++k) {
     const unsigned char* p = in.data() + at + 8 + k * scalar;
     values(static_cast<Index>(k)) = scalar == 8 ? static_cast<S>(detail::get_float<double>(p)) : static_cast<S>(detail::get_float<float>(p));
@@ -122,7 +122,7 @@ void decode_params(const std::vector<unsigned char>& in, const std::string& desc
 
 /// Writes the model's parameters to `path`.
 template <class L>
-void save_params(const std::string& path, const L& layer, const Vec<typename L::Scalar>& params) {
+void save_params(const std::string& path, const L& layer, const VectorX<typename L::Scalar>& params) {
   check_size(params.size(), layer.param_size(), "save_params parameters");
   const auto bytes = encode_params(layer.describe(), params);
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
@@ -133,7 +133,7 @@ void save_params(const std::string& path, const L& layer, const Vec<typename L::
 
 /// Reads parameters saved for the same model (same describe()) into `params`.
 template <class L>
-void load_params(const std::string& path, const L& layer, Vec<typename L::Scalar>& params) {
+void load_params(const std::string& path, const L& layer, VectorX<typename L::Scalar>& params) {
   std::ifstream f(path, std::ios::binary);
   check(f.good(), path, ": cannot open for reading");
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

@@ -43,7 +43,7 @@ class Standardize {
   void trainable(ParamsOut<S> m) const { m.setZero(); }
 
   /// Writes given statistics into the slice; every scale must be positive and finite.
-  void set_statistics(ParamsOut<S> p, const Eigen::Ref<const Vec<S>>& mean, const Eigen::Ref<const Vec<S>>& scale) const {
+  void set_statistics(ParamsOut<S> p, const Eigen::Ref<const VectorX<S>>& mean, const Eigen::Ref<const VectorX<S>>& scale) const {
     check_size(p.size(), param_size(), "Standardize parameter slice");
     check_size(mean.size(), n_, "Standardize mean");
     check_size(scale.size(), n_, "Standardize scale");
@@ -59,8 +59,8 @@ class Standardize {
     check(data.rows() == n_ && data.cols() > 0, "Standardize::fit: data is ", data.rows(), "x", data.cols(),
           ", expected ", n_, " rows and at least one column");
     check_finite(data, "Standardize::fit data");
-    const Vec<S> mean = data.rowwise().mean();
-    Vec<S> scale(n_);
+    const VectorX<S> mean = data.rowwise().mean();
+    VectorX<S> scale(n_);
     for (Index i = 0; i < n_; ++i) {
       const S var = (data.row(i).array() - mean(i)).square().mean();
       const S sd = std::sqrt(var);

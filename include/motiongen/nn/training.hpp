@@ -89,7 +89,7 @@ void gather_columns(ConstMatRef<S> data, std::span<const Index> idx, MatRef<S> o
 /// (features x (T*B), T = out.cols() / B), zero-padded after each sequence's end; writes the
 /// lengths for masked_mse_loss.
 template <class S>
-void pack_sequences(const std::vector<Mat<S>>& seqs, std::span<const Index> idx, MatRef<S> out, std::span<Index> lengths) {
+void pack_sequences(const std::vector<MatrixX<S>>& seqs, std::span<const Index> idx, MatRef<S> out, std::span<Index> lengths) {
   const auto B = static_cast<Index>(idx.size());
   check(B > 0 && out.cols() % B == 0, "pack_sequences: ", out.cols(), " columns are not T * ", B, " sequences");
   check(static_cast<Index>(lengths.size()) == B, "pack_sequences: lengths has ", lengths.size(), " entries, expected ", B);
@@ -98,7 +98,7 @@ void pack_sequences(const std::vector<Mat<S>>& seqs, std::span<const Index> idx,
   for (Index b = 0; b < B; ++b) {
     const Index k = idx[static_cast<std::size_t>(b)];
     check(k >= 0 && k < static_cast<Index>(seqs.size()), "pack_sequences: index ", k, " outside 0..", seqs.size() - 1);
-    const Mat<S>& s = seqs[static_cast<std::size_t>(k)];
+    const MatrixX<S>& s = seqs[static_cast<std::size_t>(k)];
     check(s.rows() == out.rows(), "pack_sequences: sequence ", k, " has ", s.rows(), " features, expected ", out.rows());
     check(s.cols() <= T, "pack_sequences: sequence ", k, " has ", s.cols(), " steps, the batch only ", T);
     for (Index t = 0; t < s.cols(); ++t) out.col(t * B + b) = s.col(t);

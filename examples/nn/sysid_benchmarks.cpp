@@ -46,16 +46,16 @@ double g_lr_override = 0.0;  // --lr
 std::string g_emps_model = "paper";  // --emps-model
 using S = double;  // EMPS's 24,841 steps through an integrator: double, as the issue asks
 
-Mat<S> row_of(const std::vector<double>& v, std::size_t n = 0) {
+MatrixX<S> row_of(const std::vector<double>& v, std::size_t n = 0) {
   if (n == 0) n = v.size();
-  Mat<S> m(1, static_cast<Index>(n));
+  MatrixX<S> m(1, static_cast<Index>(n));
   for (std::size_t k = 0; k < n; ++k) m(0, static_cast<Index>(k)) = v[k];
   return m;
 }
 
 /// Time-major batch of B consecutive chunks of length T: column t*B + b = sample b*T + t.
-Mat<S> chunks(const Mat<S>& x, Index T, Index B) {
-  Mat<S> out(1, T * B);
+MatrixX<S> chunks(const MatrixX<S>& x, Index T, Index B) {
+  MatrixX<S> out(1, T * B);
   for (Index b = 0; b < B; ++b)
     for (Index t = 0; t < T; ++t) out(0, t * B + b) = x(0, b * T + t);
   return out;
@@ -77,18 +77,18 @@ struct Result {
 /// With val_from < T, steps [val_from, T) are a validation window left out of the loss: the
 /// parameters with the best validation loss are kept (early stopping, patience in iterations).
 template <class Net>
-std::vector<double> train(Net& net, const Mat<S>& u, const Mat<S>& y, Shape s, Index skip, long iters, double lr,
+std::vector<double> train(Net& net, const MatrixX<S>& u, const MatrixX<S>& y, Shape s, Index skip, long iters, double lr,
                           double& seconds, Index val_from = -1, int patience = 200) {
   if (val_from < 0) val_from = s.steps;
   EarlyStopping stop(patience);
-  Vec<S> best = net.params();
+  VectorX<S> best = net.params();
   auto ws = net.make_workspace(s);
-  Mat<S> yhat(1, s.cols()), dy(1, s.cols());
+  MatrixX<S> yhat(1, s.cols()), dy(1, s.cols());
   const double var = (y.array() - y.mean()).square().mean();
   const Index n_valid = (val_from - skip) * s.batch;
   if (g_lr_override > 0) lr = g_lr_override;
   Adam<S> adam(net.param_size());
-  const Vec<S> mask = net.trainable_mask();
+  const VectorX<S> mask = net.trainable_mask();
   std::vector<double> hist;
   Stopwatch sw;
   for (long it = 0; it < iters; ++it) {
@@ -124,9 +124,9 @@ std::vector<double> train(Net& net, const Mat<S>& u, const Mat<S>& y, Shape s, I
 }
 
 template <class Net>
-Mat<S> simulate(const Net& net, const Mat<S>& u, Shape s) {
+MatrixX<S> simulate(const Net& net, const MatrixX<S>& u, Shape s) {
   auto ws = net.make_workspace(s);
-  Mat<S> y(1, s.cols());
+  MatrixX<S> y(1, s.cols());
   net.forward(u, y, ws);
   return y;
 }
@@ -143,7 +143,7 @@ bool all_stable(const Net& net) {
 
 // Writes the test record and the model's simulation as CSV, and as an SVG plot beside it
 // (at most ~4000 points per line, evenly subsampled).
-void write_series(const fs::path& p, const Mat<S>& y, const Mat<S>& yhat) {
+void write_series(const fs::path& p, const MatrixX<S>& y, const MatrixX<S>& yhat) {
   std::ofstream f(p);
   f << "k,y,y_hat\n";
   f.precision(10);
@@ -173,7 +173,7 @@ Sequential<Linear<S>, Tanh<S>, Linear<S>> f_nn(Index in, Index hidden, Index out
 }
 
 template <class Model>
-Result fit_emps(Model model, const Mat<S>& u, const Mat<S>& y, const Mat<S>& ut, const Mat<S>& yt,
+Result fit_emps(Model model, const MatrixX<S>& u, const MatrixX<S>& y, const MatrixX<S>& ut, const MatrixX<S>& yt,
                 const examples::Options& opt, long iters) {
   Network net(std::move(model));
   Rng rng(opt.seed);
@@ -187,7 +187,7 @@ Result fit_emps(Model model, const Mat<S>& u, const Mat<S>& y, const Mat<S>& ut,
   r.loss_history = train(net, u, y, s, 0, iters, 1e-3, r.train_seconds);
   r.iterations = static_cast<long>(r.loss_history.size());
   r.fit_train = fit_index<S>(simulate(net, u, s), y);
-  const Mat<S> yh = simulate(net, ut, st);
+  const MatrixX<S> yh = simulate(net, ut, st);
   r.fit_test = fit_index<S>(yh, yt);
   r.rmse_test = 1000.0 * rmse<S>(yh.rightCols(yh.cols() - 20), yt.rightCols(yt.cols() - 20));
   r.rmse_unit = "mm (test, from sample 20)";
@@ -200,8 +200,8 @@ Result fit_emps(Model model, const Mat<S>& u, const Mat<S>& y, const Mat<S>& ut,
 
 Result run_emps(const fs::path& dir, const examples::Options& opt, long iters) {
   const auto tr = sysid::read_csv(dir / "emps_train.csv"), te = sysid::read_csv(dir / "emps_test.csv");
-  const Mat<S> u = row_of(sysid::column(tr, "vir", dir)), y = row_of(sysid::column(tr, "qm", dir));
-  const Mat<S> ut = row_of(sysid::column(te, "vir", dir)), yt = row_of(sysid::column(te, "qm", dir));
+  const MatrixX<S> u = row_of(sysid::column(tr, "vir", dir)), y = row_of(sysid::column(tr, "qm", dir));
+  const MatrixX<S> ut = row_of(sysid::column(te, "vir", dir)), yt = row_of(sysid::column(te, "qm", dir));
   const auto& t = sysid::column(tr, "t", dir);
   const double ts = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   // Paper: G(1->20, 3rd order) -> F(20->1) -> integrator. The repository's script instead puts a
@@ -217,8 +217,8 @@ Result run_emps(const fs::path& dir, const examples::Options& opt, long iters) {
 
 Result run_bouc_wen(const fs::path& dir, const examples::Options& opt, long iters) {
   const auto tr = sysid::read_csv(dir / "bw_train_multisine.csv"), te = sysid::read_csv(dir / "bw_test_multisine.csv");
-  const Mat<S> u = row_of(sysid::column(tr, "u", dir)), y = row_of(sysid::column(tr, "y", dir));
-  const Mat<S> ut = row_of(sysid::column(te, "u", dir)), yt = row_of(sysid::column(te, "y", dir));
+  const MatrixX<S> u = row_of(sysid::column(tr, "u", dir)), y = row_of(sysid::column(tr, "y", dir));
+  const MatrixX<S> ut = row_of(sysid::column(te, "u", dir)), yt = row_of(sysid::column(te, "y", dir));
   const Index P = 8192, B = u.cols() / P;
   using Branch1 = Sequential<Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>, Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>>;
   Network net(Sequential(Standardize<S>(1),
@@ -230,8 +230,8 @@ Result run_bouc_wen(const fs::path& dir, const examples::Options& opt, long iter
   net.layer().layer<0>().fit(net.params().head(2), u);
   net.layer().layer<2>().fit(net.params().tail(2), y);
   const Shape s{P, B}, st{2 * P, 1};
-  const Mat<S> ub = chunks(u, P, B), yb = chunks(y, P, B);
-  Mat<S> ut2(1, 2 * P);
+  const MatrixX<S> ub = chunks(u, P, B), yb = chunks(y, P, B);
+  MatrixX<S> ut2(1, 2 * P);
   ut2 << ut, ut;
   Result r;
   r.name = "Bouc-Wen";
@@ -241,7 +241,7 @@ Result run_bouc_wen(const fs::path& dir, const examples::Options& opt, long iter
   r.loss_history = train(net, ub, yb, s, 300, iters, 5e-3, r.train_seconds);
   r.iterations = static_cast<long>(r.loss_history.size());
   r.fit_train = fit_index<S>(simulate(net, ub, s), yb);
-  const Mat<S> yh = simulate(net, ut2, st).rightCols(P);
+  const MatrixX<S> yh = simulate(net, ut2, st).rightCols(P);
   r.fit_test = fit_index<S>(yh, yt);
   r.rmse_test = rmse<S>(yh, yt);
   r.rmse_unit = "m (test multisine)";
@@ -254,8 +254,8 @@ Result run_bouc_wen(const fs::path& dir, const examples::Options& opt, long iter
 
 Result run_tanks(const fs::path& dir, const examples::Options& opt, long iters) {
   const auto d = sysid::read_csv(dir / "dataBenchmark.csv");
-  const Mat<S> u = row_of(sysid::column(d, "uEst", dir)), y = row_of(sysid::column(d, "yEst", dir));
-  const Mat<S> ut = row_of(sysid::column(d, "uVal", dir)), yt = row_of(sysid::column(d, "yVal", dir));
+  const MatrixX<S> u = row_of(sysid::column(d, "uEst", dir)), y = row_of(sysid::column(d, "yEst", dir));
+  const MatrixX<S> ut = row_of(sysid::column(d, "uVal", dir)), yt = row_of(sysid::column(d, "yVal", dir));
   const auto ic = InitialState::kSteadyState;
   Network net(Sequential(Standardize<S>(1), g(1, 4, 3, 2, 0, ic), f_nn(4, 20, 4), g(4, 1, 3, 2, 0, ic),
                          Standardize<S>(1, Standardize<S>::Direction::kInverse)));
@@ -273,7 +273,7 @@ Result run_tanks(const fs::path& dir, const examples::Options& opt, long iters) 
   r.loss_history = train(net, u, y, s, 0, iters, 5e-3, r.train_seconds, u.cols() * 3 / 4, 300);
   r.iterations = static_cast<long>(r.loss_history.size());
   r.fit_train = fit_index<S>(simulate(net, u, s), y);
-  const Mat<S> yh = simulate(net, ut, s);
+  const MatrixX<S> yh = simulate(net, ut, s);
   r.fit_test = fit_index<S>(yh, yt);
   r.rmse_test = rmse<S>(yh.rightCols(yh.cols() - 5), yt.rightCols(yt.cols() - 5));
   r.rmse_unit = "V (test, from sample 5)";

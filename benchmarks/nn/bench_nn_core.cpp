@@ -17,9 +17,9 @@ using namespace motiongen;
 using namespace motiongen::nn;
 
 template <class S>
-Mat<S> pool(Index rows, Index cols, std::uint64_t seed) {
+MatrixX<S> pool(Index rows, Index cols, std::uint64_t seed) {
   Rng rng(seed);
-  Mat<S> m(rows, cols);
+  MatrixX<S> m(rows, cols);
   rng.fill_normal(m);
   return m;
 }
@@ -30,11 +30,11 @@ void BM_LtiForwardBackward(benchmark::State& state) {
   const Lti<S> l(56, 14, n_b, 2);
   const Shape s{90, 32};
   Rng rng(1);
-  Vec<S> p(l.param_size()), g = Vec<S>::Zero(l.param_size());
+  VectorX<S> p(l.param_size()), g = VectorX<S>::Zero(l.param_size());
   l.init(p, rng);
   auto ws = l.make_workspace(s);
-  const Mat<S> x = pool<S>(56, s.cols(), 2), dy = pool<S>(14, s.cols(), 3);
-  Mat<S> y(14, s.cols()), dx(56, s.cols());
+  const MatrixX<S> x = pool<S>(56, s.cols(), 2), dy = pool<S>(14, s.cols(), 3);
+  MatrixX<S> y(14, s.cols()), dx(56, s.cols());
   for (auto _ : state) {
     l.forward(p, x, y, ws);
     l.backward(p, ws, dy, dx, 0, g);
@@ -54,8 +54,8 @@ void BM_MlpForwardBackward(benchmark::State& state) {
   Rng rng(1);
   net.init(rng);
   auto ws = net.make_workspace(Shape{1, 32});
-  const Mat<S> x = pool<S>(42, 32, 2), dy = pool<S>(14, 32, 3);
-  Mat<S> y(14, 32);
+  const MatrixX<S> x = pool<S>(42, 32, 2), dy = pool<S>(14, 32, 3);
+  MatrixX<S> y(14, 32);
   for (auto _ : state) {
     net.forward(x, y, ws);
     net.backward(ws, dy);
@@ -68,7 +68,7 @@ BENCHMARK(BM_MlpForwardBackward<double>)->Unit(benchmark::kMicrosecond);
 template <class S>
 void BM_AdamStep(benchmark::State& state) {
   const Index n = make_fin_dwh<S>().param_size();
-  Vec<S> p = pool<S>(n, 1, 1), g = pool<S>(n, 1, 2);
+  VectorX<S> p = pool<S>(n, 1, 1), g = pool<S>(n, 1, 2);
   Adam<S> adam(n);
   for (auto _ : state) {
     adam.step(p, g, 1e-4);
@@ -84,8 +84,8 @@ void BM_FinDwhInference90(benchmark::State& state) {
   Rng rng(1);
   net.init(rng);
   auto ws = net.make_workspace(Shape{90, 1});
-  const Mat<S> x = pool<S>(42, 90, 2);
-  Mat<S> y(14, 90);
+  const MatrixX<S> x = pool<S>(42, 90, 2);
+  MatrixX<S> y(14, 90);
   for (auto _ : state) {
     net.forward(x, y, ws);
     benchmark::DoNotOptimize(y.data());
@@ -104,8 +104,8 @@ void BM_EmpsModelIteration(benchmark::State& state) {
   net.init(rng);
   const Shape s{24841, 1};
   auto ws = net.make_workspace(s);
-  const Mat<S> x = pool<S>(1, s.cols(), 2), dy = pool<S>(1, s.cols(), 3);
-  Mat<S> y(1, s.cols());
+  const MatrixX<S> x = pool<S>(1, s.cols(), 2), dy = pool<S>(1, s.cols(), 3);
+  MatrixX<S> y(1, s.cols());
   for (auto _ : state) {
     net.forward(x, y, ws);
     net.backward(ws, dy);

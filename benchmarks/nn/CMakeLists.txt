@@ -1,0 +1,1 @@
+motiongen_add_benchmark(bench_nn_core SOURCES bench_nn_core.cpp)

@@ -1,0 +1,5 @@
+if(TARGET motiongen_urdf AND TARGET motiongen_scene AND TARGET motiongen_fcl)
+  motiongen_add_example(scene_sdf SOURCES scene_sdf.cpp LIBS motiongen_urdf motiongen_scene motiongen_fcl)
+else()
+  motiongen_skip_module("needs the urdf, scene and fcl components")
+endif()

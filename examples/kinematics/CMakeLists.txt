@@ -1,0 +1,5 @@
+if(TARGET motiongen_urdf)
+  motiongen_add_example(models_kinematics SOURCES models_kinematics.cpp LIBS motiongen_urdf)
+else()
+  motiongen_skip_module("urdfdom missing (Debian liburdfdom-dev)")
+endif()
