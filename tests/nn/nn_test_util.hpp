@@ -2,6 +2,8 @@
 // gradients for the scalar loss L = sum(W .* y) with a fixed random W (so dL/dy = W).
 #pragma once
 
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "gradient_check.hpp"
@@ -70,6 +72,21 @@ inline MatrixX<double> random_input(Index rows, Index cols, std::uint64_t seed, 
   MatrixX<double> x(rows, cols);
   rng.fill_normal(x);
   return x * scale;
+}
+
+/// Simulates y = G u for a SISO G from rest with the direct form (test-local, independent).
+inline MatrixX<double> simulate(const std::vector<double>& b, const std::vector<double>& a, const MatrixX<double>& u, Shape s) {
+  MatrixX<double> y = MatrixX<double>::Zero(1, s.cols());
+  for (Index bb = 0; bb < s.batch; ++bb)
+    for (Index t = 0; t < s.steps; ++t) {
+      double acc = 0;
+      for (std::size_t k = 0; k < b.size(); ++k)
+        if (t - static_cast<Index>(k) >= 0) acc += b[k] * u(0, (t - static_cast<Index>(k)) * s.batch + bb);
+      for (std::size_t j = 0; j < a.size(); ++j)
+        if (t - 1 - static_cast<Index>(j) >= 0) acc -= a[j] * y(0, (t - 1 - static_cast<Index>(j)) * s.batch + bb);
+      y(0, t * s.batch + bb) = acc;
+    }
+  return y;
 }
 
 }  // namespace motiongen::nn::test

@@ -1,5 +1,5 @@
-// Losses, L2, optimizers, schedules, clipping, batching, early stopping, save/load, and the
-// learning tests: recover a known second-order system; fit a simulated Wiener-Hammerstein system.
+// Losses, L2, optimizers, schedules, clipping, batching, early stopping, save/load. The learning
+// (convergence) tests are in slow_learning.cpp.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -24,6 +24,7 @@ namespace motiongen::nn {
 namespace {
 
 using test::random_input;
+using test::simulate;
 
 TEST(Loss, MseAndMaskedMseGradients) {
   const MatrixX<double> y = random_input(3, 8, 1), target = random_input(3, 8, 2);
@@ -224,20 +225,6 @@ TEST(Serialize, RoundTripAndClearErrorsLeaveModelUnchanged) {
   std::filesystem::remove_all(dir);
 }
 
-/// Simulates y = G u for a SISO G from rest with the direct form (test-local, independent).
-MatrixX<double> simulate(const std::vector<double>& b, const std::vector<double>& a, const MatrixX<double>& u, Shape s) {
-  MatrixX<double> y = MatrixX<double>::Zero(1, s.cols());
-  for (Index bb = 0; bb < s.batch; ++bb)
-    for (Index t = 0; t < s.steps; ++t) {
-      double acc = 0;
-      for (std::size_t k = 0; k < b.size(); ++k)
-        if (t - static_cast<Index>(k) >= 0) acc += b[k] * u(0, (t - static_cast<Index>(k)) * s.batch + bb);
-      for (std::size_t j = 0; j < a.size(); ++j)
-        if (t - 1 - static_cast<Index>(j) >= 0) acc -= a[j] * y(0, (t - 1 - static_cast<Index>(j)) * s.batch + bb);
-      y(0, t * s.batch + bb) = acc;
-    }
-  return y;
-}
 
 TEST(Network, ThreadsShareOneParameterVector) {
   // Parameters are read-only during forward; each thread owns a workspace.
@@ -368,84 +355,6 @@ TEST(Training, RaggedSequencesWithMaskedLoss) {
   }
   std::printf("[learning] ragged sequences: masked MSE %.2e -> %.2e\n", first, last);
   EXPECT_LT(last, 0.05 * first);
-}
-
-// --- learning tests ---------------------------------------------------------------------------
-
-TEST(Learning, RecoversKnownSecondOrderSystem) {
-  // G(q) = (0.2 + 0.1 q^-1) / (1 - 1.5 q^-1 + 0.7 q^-2): poles at radius sqrt(0.7).
-  const std::vector<double> b_true{0.2, 0.1}, a_true{-1.5, 0.7};
-  const Shape s{200, 4};
-  const MatrixX<double> u = random_input(1, s.cols(), 1);
-  const MatrixX<double> y = simulate(b_true, a_true, u, s);
-  Network net(Lti<double>(1, 1, 2, 2));
-  Rng rng(2);
-  net.init(rng);
-  auto ws = net.make_workspace(s);
-  MatrixX<double> yhat(1, s.cols()), dy(1, s.cols());
-  Adam<double> adam(net.param_size());
-  double loss = 0;
-  for (int it = 0; it < 3000; ++it) {
-    net.forward(u, yhat, ws);
-    loss = mse_loss<double>(yhat, y, dy);
-    net.zero_grad();
-    net.backward(ws, dy);
-    adam.step(net.params(), net.grads(), it < 2000 ? 1e-2 : 1e-3);
-  }
-  const VectorX<double>& p = net.params();
-  std::printf("[learning] 2nd order: b = %.5f %.5f, a = %.5f %.5f (true 0.2 0.1 -1.5 0.7), mse %.2e\n", p(0), p(1), p(2),
-              p(3), loss);
-  EXPECT_NEAR(p(0), 0.2, 1e-6);
-  EXPECT_NEAR(p(1), 0.1, 1e-6);
-  EXPECT_NEAR(p(2), -1.5, 1e-6);
-  EXPECT_NEAR(p(3), 0.7, 1e-6);
-  EXPECT_TRUE(net.layer().stability(p).stable);
-}
-
-TEST(Learning, FitsSimulatedWienerHammerstein) {
-  // True system: G1 = 0.3 / (1 - 0.7 q^-1), static tanh(2 v), G2 = (0.4 + 0.2 q^-1) / (1 - 0.9 q^-1 + 0.2 q^-2).
-  const Shape s{400, 2};
-  auto make_signal = [&](std::uint64_t seed) {
-    Rng r(seed);
-    MatrixX<double> u(1, s.cols());
-    // Piecewise-constant random levels: rich in amplitude, like a random-phase multisine is.
-    for (Index bb = 0; bb < s.batch; ++bb) {
-      double level = 0;
-      for (Index t = 0; t < s.steps; ++t) {
-        if (t % 8 == 0) level = r.uniform(-2.0, 2.0);
-        u(0, t * s.batch + bb) = level;
-      }
-    }
-    return u;
-  };
-  auto wh = [&](const MatrixX<double>& u) {
-    MatrixX<double> v = simulate({0.3}, {-0.7}, u, s);
-    v = v.array().unaryExpr([](double e) { return std::tanh(2.0 * e); });
-    return simulate({0.4, 0.2}, {-0.9, 0.2}, v, s);
-  };
-  const MatrixX<double> u = make_signal(1), y = wh(u);
-  const MatrixX<double> u_test = make_signal(2), y_test = wh(u_test);
-  // dynoNet's WH structure: G(1 -> 4) -> F(4 -> 12 -> 4, tanh) -> G(4 -> 1).
-  Network net(Sequential(Lti<double>(1, 4, 2, 2), Linear<double>(4, 12), Tanh<double>(12), Linear<double>(12, 4),
-                         Lti<double>(4, 1, 3, 2)));
-  Rng rng(3);
-  net.init(rng);
-  auto ws = net.make_workspace(s);
-  MatrixX<double> yhat(1, s.cols()), dy(1, s.cols());
-  Adam<double> adam(net.param_size());
-  for (int it = 0; it < 2500; ++it) {
-    net.forward(u, yhat, ws);
-    mse_loss<double>(yhat, y, dy);
-    net.zero_grad();
-    net.backward(ws, dy);
-    adam.step(net.params(), net.grads(), it < 2000 ? 1e-2 : 2e-3);
-  }
-  net.forward(u_test, yhat, ws);
-  const double fit = fit_index<double>(yhat, y_test);
-  std::printf("[learning] Wiener-Hammerstein: test fit %.2f %%, test RMSE %.3e (std %.3e)\n", fit,
-              rmse<double>(yhat, y_test), std::sqrt((y_test.array() - y_test.mean()).square().mean()));
-  EXPECT_GT(fit, 98.0);  // stated error: fit index above 98 % on a fresh test signal
-  for (const auto& r : stability_report(net.layer(), net.params())) EXPECT_TRUE(r.stable) << r.message;
 }
 
 }  // namespace
