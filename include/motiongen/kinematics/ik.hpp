@@ -255,7 +255,9 @@ void method_step(const Vector6<S>& ew, const Eigen::MatrixBase<DJ>& J, const IkO
     if (!sdls && sigma < o.pinv_threshold * sigma_max) continue;
     const auto u = ws.eig.eigenvectors().col(i);
     auto v = ws.V.col(i).head(n);
-    v.noalias() = J.transpose() * u / sigma;
+    // Product, then scale: (Jᵀu)/σ as one expression evaluates Jᵀu into a heap temporary.
+    v.noalias() = J.transpose() * u;
+    v /= sigma;
     const S alpha = u.dot(ew);
     if (sdls) {
       // Buss & Kim: damp each singular direction by how far its joints move the end effectors.
