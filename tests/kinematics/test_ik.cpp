@@ -441,6 +441,19 @@ TEST(Ik, BadInputIsAnError) {
   IkWorkspace<double> other_ws(other);
   EXPECT_THAT([&] { solve_ik(m, data, chain, t, seed, opt, other_ws, res); },
               testing::ThrowsMessage<Error>(HasSubstr("solve_ik: workspace (made for another model)")));
+  // Same nq, other limits: a variant with one limit narrowed.
+  ModelBuilder<double> nb("baxter_narrowed");
+  for (int l = 0; l < m.num_links(); ++l) nb.add_link(m.link_name(l), m.inertia(l));
+  for (int l = 1; l < m.num_links(); ++l) {
+    Joint<double> j = m.joint(l);
+    if (j.name == "left_e1") j.limits.upper = 1.0;
+    nb.add_joint(j, m.link_name(m.parent(l)), m.link_name(l));
+  }
+  const Model<double> narrow = nb.build();
+  ASSERT_EQ(narrow.nq(), m.nq());
+  IkWorkspace<double> narrow_ws(narrow);
+  EXPECT_THAT([&] { solve_ik(m, data, chain, t, seed, opt, narrow_ws, res); },
+              testing::ThrowsMessage<Error>(HasSubstr("its limits of joint 'left_e1' are [")));
   Eigen::VectorXd q = seed;
   EXPECT_THAT([&] { ik_step(m, data, chain, t, q, opt, other_ws); },
               testing::ThrowsMessage<Error>(HasSubstr("ik_step: workspace (made for another model)")));

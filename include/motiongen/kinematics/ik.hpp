@@ -202,6 +202,14 @@ void check_ik_arguments(const Model<S>& model, const Data<S>& data, const Chain&
   check_data(model, data, where);
   check_size(static_cast<Eigen::Index>(chain.column_of.size()), model.nq(), where, ": chain (made for another model)");
   check_size(ws.dq.size(), model.nq(), where, ": workspace (made for another model)");
+  // The workspace holds the limits it was made with: a workspace of another model with the same
+  // nq (or of the model before a limit changed) would project onto the wrong limits.
+  for (const int i : chain.q_indices) {
+    const JointLimits<S>& l = model.limits(i);
+    check(ws.lower(i) == l.lower && ws.upper(i) == l.upper, where,
+          ": workspace (made for another model): its limits of joint '", model.joint_name(i), "' are [", ws.lower(i),
+          ", ", ws.upper(i), "], the model's [", l.lower, ", ", l.upper, "]");
+  }
   check_finite(target.p, where, ": target position");
   check_finite(target.R, where, ": target rotation");
   check(target.position_weight >= S(0) && target.orientation_weight >= S(0) &&
