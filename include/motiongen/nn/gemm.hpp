@@ -43,6 +43,18 @@ class GemmBuffers {
   /// Whether products run on the owned buffers (false: the shape needs no heap in Eigen's own path).
   [[nodiscard]] bool owns_buffers() const { return blocking_ != nullptr; }
 
+  /// C = A B (the same operand rules as accumulate).
+  template <class DA, class DB, class DC>
+  void assign(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, const Eigen::MatrixBase<DC>& C_) const {
+    auto& C = const_cast<Eigen::MatrixBase<DC>&>(C_).derived();
+    if (!blocking_) {
+      C.noalias() = A.derived() * B.derived();
+      return;
+    }
+    C.setZero();
+    accumulate(A, B, C_);
+  }
+
   /// C += alpha A B. A and B are column-major matrices, maps, refs or blocks, or transposes of
   /// them; C is column-major with unit inner stride. Allocation-free once the buffers exist.
   template <class DA, class DB, class DC>

@@ -77,8 +77,8 @@ class Linear {
     detail::check_forward<S>("Linear", in_, out_, param_size(), ws.cols, p, x, y);
     const Eigen::Map<const MatrixX<S>> w(p.data(), out_, in_);
     const auto b = p.tail(out_);
-    y.colwise() = b;
-    ws.y_wx.accumulate(w, x, y);
+    ws.y_wx.assign(w, x, y);
+    y.colwise() += b;
     new (&ws.x) ConstMatView<S>(x.data(), x.rows(), x.cols(), Eigen::OuterStride<>(x.outerStride()));
   }
 
@@ -92,10 +92,7 @@ class Linear {
       ws.dw_dyx.accumulate(dy, ws.x.transpose(), dw);
       dp.tail(out_) += dy.rowwise().sum();
     }
-    if (dx.size() != 0) {
-      dx.setZero();
-      ws.dx_wdy.accumulate(w.middleCols(dx_row, dx.rows()).transpose(), dy, dx);
-    }
+    if (dx.size() != 0) ws.dx_wdy.assign(w.middleCols(dx_row, dx.rows()).transpose(), dy, dx);
   }
 
   void trainable(ParamsOut<S> mask) const { mask.setOnes(); }
