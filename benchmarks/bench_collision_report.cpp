@@ -2,7 +2,7 @@
 // meaningful: the environment field's build at 1 cm (the thesis: 0.32 s on an i7-6700HQ); the
 // per-configuration cost of 112 spheres against the environment and static-body fields (with
 // exact lower bounds, every sphere exactly, with gradients), self-collision (with its pair
-// counts) against brute force, the whole collision_report, and the same configurations checked
+// counts) against brute force, the whole collision_report (one configuration and batches of K), and the same configurations checked
 // exactly by FCL's broadphase (unpadded spheres against the exact scene).
 #include <benchmark/benchmark.h>
 
@@ -46,21 +46,24 @@ struct World {
   StaticBodyField<double> body{centauro(), StaticBodyOptions<double>{}};
   AllowedCollisionMatrix acm = make_acm(robot);
   SelfCollisionPairs<double> self{robot, acm, 0.01};
-  CollisionFields<VoxelSdf<double>, VoxelSdf<double>> fields;
+  std::vector<std::uint8_t> body_mask = body.sphere_mask(robot);
+  using Parts = CollisionParts<FieldPart<VoxelSdf<double>>, FieldPart<VoxelSdf<double>>, SelfCollisionPart<double>>;
+  Parts parts = collision_parts(environment_part(env, shelf().environment_margin),
+                                static_body_part(body.field(), shelf().static_body_margin, body_mask), self_part(self));
+  CollisionOptions<double> options;
   std::vector<VectorXd> configurations;  // a pool the loops cycle through
 
   FclScene exact{shelf()};
 
   World() {
-    fields = make_collision_fields(env, shelf().environment_margin, body.field(), shelf().static_body_margin,
-                                   shelf().padding);
-    fields.static_body_spheres = body.sphere_mask(robot);
+    options.padding = shelf().padding;
     // Straight joint-space paths, 16 points each (the coherent sequence a trajectory optimizer
     // evaluates), between random configurations near the home pose (normal, 0.6 rad per joint,
     // within the limits) that are free with their margins, as a planning problem's start and
     // goal are; points along the paths may collide.
     Rng rng(1);
-    CollisionReport<SphereRobot<double>> report(robot);
+    CollisionScratch<SphereRobot<double>> scratch(robot);
+    CollisionResult<double> report(parts.size(), robot.num_spheres());
     long tries = 0;
     auto random_q = [&] {
       for (;;) {
@@ -68,10 +71,9 @@ struct World {
         const VectorXd home = centauro().neutral_configuration();
         for (int i = 0; i < robot.dof(); ++i)
           q(i) = std::clamp(home(i) + 0.6 * rng.normal(), robot.lower_limits()(i), robot.upper_limits()(i));
-        collision_report(robot, fields, self, q, report);
+        collision_report(robot, parts, options, q, scratch, report);
         ++tries;
-        if (report.environment.within_margin == 0 && report.static_body.within_margin == 0 &&
-            report.environment.outside_count == 0)
+        if (report[0].within_margin == 0 && report[1].within_margin == 0 && report[0].outside_count == 0)
           return q;
         if (tries > 200000) throw std::runtime_error("bench_collision_report: no free configuration found");
       }
@@ -124,28 +126,33 @@ BENCHMARK(BM_SphereCenters112);
 // Both fields for 112 given centres. kMode 0: exact lower bounds first (the default path), min
 // clearance exact; 1: the same, exact only below 10 cm (activation = d_max); 2: every sphere's
 // exact value; 3: every value and gradient.
+// Through the parts' evaluate(), as collision_report calls them per configuration.
 template <int kMode>
 void BM_TwoFields112(benchmark::State& state) {
   const World& w = world();
   const auto& pool = pool_centres();
   const Index n = w.robot.num_spheres();
-  VectorXd dist(n);
-  Matrix3X<double> G(3, n);
-  CollisionPart<double> env, body;
-  env.penetration = body.penetration = VectorXd::Zero(n);
-  collision::detail::BoundScratch<double> scratch;
+  CollisionResult<double> result(2, n);
+  PartReport<double>& env = result[0];
+  PartReport<double>& body = result[1];
+  env.gradient.resize(3, n);
+  body.gradient.resize(3, n);
+  PartScratch<double> scratch(n);
+  CollisionOptions<double> options;
+  options.padding = 0.01;
+  options.activation_distance = kMode == 1 ? 0.1 : std::numeric_limits<double>::infinity();
+  options.all_distances = kMode == 2 || kMode == 3;
+  options.gradients = kMode == 3;
   const double volume = w.robot.total_volume();
-  const double activation = kMode == 1 ? 0.1 : std::numeric_limits<double>::infinity();
-  static const std::vector<std::uint8_t> everyone;
+  const auto env_part = environment_part(w.env, 0.05);
+  const auto body_part = static_body_part(w.body.field(), 0.01, w.body_mask);
   std::size_t k = 0;
   double exact = 0, outside = 0, near = 0, bounds = 0;
   for (auto _ : state) {
     const std::size_t c = k++ % pool.size();
-    collision::detail::field_part(w.env, pool[c], w.robot.radii(), 0.01, 0.05, everyone, volume, activation,
-                                  kMode == 2 || kMode == 3, kMode == 3 ? &G : nullptr, dist, scratch, env);
-    collision::detail::field_part(w.body.field(), pool[c], w.robot.radii(), 0.01, 0.01, w.fields.static_body_spheres,
-                                  volume, activation, kMode == 2 || kMode == 3, kMode == 3 ? &G : nullptr, dist,
-                                  scratch, body);
+    const PartInput<double> input{pool[c], {}, w.robot.radii(), volume, options};
+    env_part.evaluate(input, scratch, env);
+    body_part.evaluate(input, scratch, body);
     benchmark::DoNotOptimize(env.eta);
     benchmark::DoNotOptimize(body.eta);
     exact += double(env.exact_queries + body.exact_queries);
@@ -170,21 +177,21 @@ void BM_TwoFields112_BlockSize(benchmark::State& state) {
   const World& w = world();
   const auto& pool = pool_centres();
   const Index n = w.robot.num_spheres();
-  VectorXd dist(n);
-  CollisionPart<double> e, b;
-  e.penetration = b.penetration = VectorXd::Zero(n);
-  collision::detail::BoundScratch<double> scratch;
-  static const std::vector<std::uint8_t> everyone;
-  const double inf = std::numeric_limits<double>::infinity();
+  CollisionResult<double> result(2, n);
+  PartReport<double>& e = result[0];
+  PartReport<double>& b = result[1];
+  PartScratch<double> scratch(n);
+  CollisionOptions<double> options;
+  options.padding = 0.01;
+  const auto env_part = environment_part(env, 0.05);
+  const auto body_part = static_body_part(w.body.field(), 0.01, w.body_mask);
   std::size_t k = 0;
   double exact = 0;
   for (auto _ : state) {
     const std::size_t c = k++ % pool.size();
-    collision::detail::field_part(env, pool[c], w.robot.radii(), 0.01, 0.05, everyone, w.robot.total_volume(), inf,
-                                  false, static_cast<Matrix3X<double>*>(nullptr), dist, scratch, e);
-    collision::detail::field_part(w.body.field(), pool[c], w.robot.radii(), 0.01, 0.01, w.fields.static_body_spheres,
-                                  w.robot.total_volume(), inf, false, static_cast<Matrix3X<double>*>(nullptr), dist,
-                                  scratch, b);
+    const PartInput<double> input{pool[c], {}, w.robot.radii(), w.robot.total_volume(), options};
+    env_part.evaluate(input, scratch, e);
+    body_part.evaluate(input, scratch, b);
     benchmark::DoNotOptimize(e.eta);
     exact += double(e.exact_queries + b.exact_queries);
   }
@@ -259,14 +266,36 @@ BENCHMARK(BM_SelfCollision112_BruteForce);
 // The whole call the planner makes per configuration: FK to centres, both fields, self.
 void BM_CollisionReport(benchmark::State& state) {
   const World& w = world();
-  CollisionReport<SphereRobot<double>> report(w.robot);
+  CollisionScratch<SphereRobot<double>> scratch(w.robot);
+  CollisionResult<double> report(w.parts.size(), w.robot.num_spheres());
   std::size_t k = 0;
   for (auto _ : state) {
-    collision_report(w.robot, w.fields, w.self, w.configurations[k++ % w.configurations.size()], report);
-    benchmark::DoNotOptimize(report.environment.eta);
+    collision_report(w.robot, w.parts, w.options, w.configurations[k++ % w.configurations.size()], scratch, report);
+    benchmark::DoNotOptimize(report[0].eta);
   }
 }
 BENCHMARK(BM_CollisionReport);
+
+// The batched call over K = range(0) configurations (K rollouts at one STOMP timestep, or one
+// rollout's K waypoints): one validation, one FK pass, then the parts per configuration. Time per
+// batch; items_per_second counts configurations.
+void BM_CollisionReportBatch(benchmark::State& state) {
+  const World& w = world();
+  const Index K = state.range(0);
+  const Index pool = static_cast<Index>(w.configurations.size());
+  MatrixX<double> Q(w.robot.dof(), pool);
+  for (Index k = 0; k < pool; ++k) Q.col(k) = w.configurations[static_cast<std::size_t>(k)];
+  CollisionScratch<SphereRobot<double>> scratch(w.robot, K);
+  auto results = make_collision_results(w.robot, w.parts, K);
+  Index start = 0;
+  for (auto _ : state) {
+    collision_report(w.robot, w.parts, w.options, Q.middleCols(start, K), scratch, results);
+    benchmark::DoNotOptimize(results[0][0].eta);
+    start = (start + K) % (pool - K + 1);
+  }
+  state.SetItemsProcessed(state.iterations() * K);  // items/s = configurations per second
+}
+BENCHMARK(BM_CollisionReportBatch)->Arg(1)->Arg(20);
 
 // FCL's broadphase on the same configurations: FK to centres, then the exact verdict.
 void BM_FclCheck112(benchmark::State& state) {

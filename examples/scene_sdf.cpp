@@ -121,9 +121,11 @@ int main(int argc, char** argv) {
     const VectorXd home = model.neutral_configuration();
     const int allowed_at_home = acm.allow_overlapping_at(robot, home, scene.padding);
     const SelfCollisionPairs<double> self(robot, acm, scene.padding);
-    auto fields = make_collision_fields(env.sdf(), scene.environment_margin, body.field(), scene.static_body_margin,
-                                        scene.padding);
-    fields.static_body_spheres = body.sphere_mask(robot);
+    const auto parts = collision_parts(environment_part(env.sdf(), scene.environment_margin),
+                                       static_body_part(body.field(), scene.static_body_margin, body.sphere_mask(robot)),
+                                       self_part(self));
+    CollisionOptions<double> options;
+    options.padding = scene.padding;
     const auto& gs = body.field().geometry().dims();
     std::cout << "environment field: " << env.stats().voxels << " voxels, rasterized in " << env.stats().rasterize_ms
               << " ms, signed EDT " << env.stats().edt_ms << " ms (thesis: 0.32 s on an i7-6700HQ)\n"
@@ -134,12 +136,13 @@ int main(int argc, char** argv) {
               << " link pairs overlap at home and are allowed)\n";
 
     // ---- the report at home, and sampled configurations against FCL ---------------------------
-    CollisionReport<SphereRobot<double>> report(robot);
-    collision_report(robot, fields, self, home, report);
-    const Matrix3X<double> home_centres = report.centers;
-    const double home_env = report.environment.min_clearance, home_static = report.static_body.min_clearance,
-                 home_self = report.self.min_clearance;
-    const Index home_outside = report.environment.outside_count;
+    CollisionScratch<SphereRobot<double>> scratch(robot);
+    CollisionResult<double> report(parts.size(), robot.num_spheres());
+    collision_report(robot, parts, options, home, scratch, report);
+    const Matrix3X<double> home_centres = scratch.centers_of(0);
+    const double home_env = report[0].min_clearance, home_static = report[1].min_clearance,
+                 home_self = report[2].min_clearance;
+    const Index home_outside = report[0].outside_count;
     FclScene exact(scene);
     FclSphereSet spheres(exact, robot.radii());
     FclCheckResult fcl_result;
@@ -161,32 +164,32 @@ int main(int argc, char** argv) {
     std::ofstream csv(opt.out / "report.csv");
     csv << "k,env_min_clearance,env_eta,env_penetration_sum,static_min_clearance,self_min_clearance,"
            "field_collision,fcl_collision,fcl_colliding_spheres\n";
-    auto free_fields = make_collision_fields(env.sdf(), 0.0, body.field(), 0.0, scene.padding);
-    CollisionReport<SphereRobot<double>> r2(robot);
+    const auto free_parts = collision_parts(environment_part(env.sdf(), 0.0),
+                                            static_body_part(body.field(), 0.0, body.sphere_mask(robot)), self_part(self));
+    CollisionResult<double> r2(free_parts.size(), robot.num_spheres());
     for (std::size_t k = 0; k < configurations.size(); ++k) {
-      collision_report(robot, free_fields, self, configurations[k], r2);
-      spheres.check(r2.centers, fcl_result);
-      const bool field_hit = r2.environment.colliding > 0 || r2.environment.outside_count > 0;
+      collision_report(robot, free_parts, options, configurations[k], scratch, r2);
+      spheres.check(scratch.centers_of(0), fcl_result);
+      const bool field_hit = r2[0].colliding > 0 || r2[0].outside_count > 0;
       field_collisions += field_hit;
       fcl_collisions += fcl_result.in_collision;
       unsafe += fcl_result.in_collision && !field_hit;
-      outside += r2.environment.outside_count > 0;
-      csv << k << "," << r2.environment.min_clearance << "," << r2.environment.eta << ","
-          << r2.environment.penetration_sum << "," << r2.static_body.min_clearance << "," << r2.self.min_clearance
-          << "," << field_hit << "," << fcl_result.in_collision << "," << fcl_result.colliding_spheres << "\n";
+      outside += r2[0].outside_count > 0;
+      csv << k << "," << r2[0].min_clearance << "," << r2[0].eta << "," << r2[0].penetration_sum << ","
+          << r2[1].min_clearance << "," << r2[2].min_clearance << "," << field_hit << "," << fcl_result.in_collision
+          << "," << fcl_result.colliding_spheres << "\n";
     }
 
     // ---- timings (medians of batches) --------------------------------------------------------
     const int repeats = opt.pick(21, 11, 5), batch = opt.pick(2000, 1000, 200);
     const std::size_t nc = configurations.size();
-    const double t_report = examples::median_ns_per_call(
-        [&](int k) { collision_report(robot, fields, self, configurations[static_cast<std::size_t>(k) % nc], report); },
-        batch, repeats);
-    report.gradients = true;
-    const double t_report_grad = examples::median_ns_per_call(
-        [&](int k) { collision_report(robot, fields, self, configurations[static_cast<std::size_t>(k) % nc], report); },
-        batch, repeats);
-    report.gradients = false;
+    const auto timed_report = [&](int k) {
+      collision_report(robot, parts, options, configurations[static_cast<std::size_t>(k) % nc], scratch, report);
+    };
+    const double t_report = examples::median_ns_per_call(timed_report, batch, repeats);
+    options.gradients = true;
+    const double t_report_grad = examples::median_ns_per_call(timed_report, batch, repeats);
+    options.gradients = false;
     auto data = robot.make_data();
     Matrix3X<double> P(3, robot.num_spheres());
     const double t_centres = examples::median_ns_per_call(

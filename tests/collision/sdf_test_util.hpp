@@ -1,4 +1,4 @@
-// Helpers shared by the collision tests: random poses and the expected-error matcher.
+// Helpers shared by the collision tests: random poses and points, a shelf-like scene.
 #pragma once
 
 #include <algorithm>
@@ -6,7 +6,6 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
-
 
 #include "motiongen/collision/primitives.hpp"
 #include "motiongen/core/rng.hpp"
@@ -33,17 +32,6 @@ inline Eigen::Vector3d random_point(Rng& rng, const AlignedBox3<double>& box) {
   Eigen::Vector3d p;
   for (int a = 0; a < 3; ++a) p(a) = rng.uniform(box.min()(a), box.max()(a));
   return p;
-}
-
-/// The what() of the motiongen::Error that f throws, or a marker when none is thrown.
-template <class F>
-std::string thrown_message(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no motiongen::Error thrown>";
 }
 
 /// A shelf-like scene of disjoint primitives in the grid region [-0.5, 0.5] x [-0.4, 0.4] x [0, 0.8]

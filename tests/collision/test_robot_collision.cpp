@@ -7,8 +7,10 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
@@ -18,6 +20,7 @@
 #include "motiongen/core/rng.hpp"
 #include "motiongen/kinematics/model_builder.hpp"
 #include "motiongen/kinematics/urdf.hpp"
+#include "error_message.hpp"
 #include "sdf_test_util.hpp"
 
 namespace motiongen::collision {
@@ -25,7 +28,7 @@ namespace {
 
 using Eigen::Vector3d;
 using Eigen::VectorXd;
-using test::thrown_message;
+using motiongen::test::error_message;
 
 const kinematics::Model<double>& centauro() {
   static const kinematics::Model<double> model = kinematics::ModelBuilder<double>(
@@ -58,12 +61,22 @@ struct TwoLinkRobot {
   const VectorXd& upper_limits() const { return hi; }
   const VectorXd& motion_bound() const { return bound; }
   Data make_data() const { return {}; }
+  int num_frames() const { return 1; }  // the tip (end of link 2), x along link 2
   friend void sphere_centers(const TwoLinkRobot&, Data&, const Eigen::Ref<const MatrixX<double>>& Q,
                              Eigen::Ref<Matrix3X<double>> P) {
     for (Index k = 0; k < Q.cols(); ++k) {
       const double a = Q(0, k), b = Q(0, k) + Q(1, k);
       P.col(2 * k) = 0.5 * Vector3d(std::cos(a), std::sin(a), 0);
       P.col(2 * k + 1) = 2.0 * P.col(2 * k) + 0.5 * Vector3d(std::cos(b), std::sin(b), 0);
+    }
+  }
+  friend void sphere_centers(const TwoLinkRobot& r, Data& d, const Eigen::Ref<const MatrixX<double>>& Q,
+                             Eigen::Ref<Matrix3X<double>> P, std::span<Pose<double>> X) {
+    sphere_centers(r, d, Q, P);
+    for (Index k = 0; k < Q.cols(); ++k) {
+      const double b = Q(0, k) + Q(1, k);
+      X[static_cast<std::size_t>(k)] =
+          Pose<double>{Eigen::AngleAxisd(b, Vector3d::UnitZ()).toRotationMatrix(), P.col(2 * k + 1)};
     }
   }
 };
@@ -140,22 +153,22 @@ TEST(SphereRobot, ChecksForSegmentAndBadInput) {
   const TwoLinkRobot two;
   EXPECT_EQ(checks_for_segment(two, Eigen::Vector2d(0, 0), Eigen::Vector2d(0.25, 0.0), 0.125), 4);  // 0.375 m of travel
   EXPECT_EQ(checks_for_segment(two, Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), 0.01), 2);
-  EXPECT_NE(thrown_message([&] { (void)checks_for_segment(two, VectorXd::Zero(2), VectorXd::Zero(3), 0.01); })
+  EXPECT_NE(error_message([&] { (void)checks_for_segment(two, VectorXd::Zero(2), VectorXd::Zero(3), 0.01); })
                 .find("q_b"), std::string::npos);
-  EXPECT_NE(thrown_message([&] { (void)checks_for_segment(two, Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), 0.0); })
+  EXPECT_NE(error_message([&] { (void)checks_for_segment(two, Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), 0.0); })
                 .find("delta"), std::string::npos);
   const SphereRobot<double> robot(centauro());
   auto data = robot.make_data();
   Matrix3X<double> P(3, 112);
-  EXPECT_NE(thrown_message([&] { sphere_centers(robot, data, VectorXd::Zero(3), P); }).find("one row per joint"),
+  EXPECT_NE(error_message([&] { sphere_centers(robot, data, VectorXd::Zero(3), P); }).find("one row per joint"),
             std::string::npos);
   VectorXd q = VectorXd::Zero(robot.dof());
   q(2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(thrown_message([&] { sphere_centers(robot, data, q, P); }).find("Q"), std::string::npos);
+  EXPECT_NE(error_message([&] { sphere_centers(robot, data, q, P); }).find("Q"), std::string::npos);
   Matrix3X<double> small(3, 5);
-  EXPECT_NE(thrown_message([&] { sphere_centers(robot, data, VectorXd::Zero(robot.dof()), small); }).find("P"),
+  EXPECT_NE(error_message([&] { sphere_centers(robot, data, VectorXd::Zero(robot.dof()), small); }).find("P"),
             std::string::npos);
-  EXPECT_NE(thrown_message([&] { (void)robot.sphere_index("no_such_sphere"); }).find("no_such_sphere"),
+  EXPECT_NE(error_message([&] { (void)robot.sphere_index("no_such_sphere"); }).find("no_such_sphere"),
             std::string::npos);
 }
 
@@ -170,7 +183,7 @@ TEST(SelfCollision, DefaultMatrixExcludesRigidAndAdjacentLinksOnly) {
   EXPECT_FALSE(acm.allowed(a1, a3));  // two joints apart
   EXPECT_FALSE(acm.allowed(a3, b4));  // other arm
   EXPECT_TRUE(acm.allowed(a3, a3));
-  EXPECT_NE(thrown_message([&] { (void)acm.allowed(0, 1000); }).find("out of range"), std::string::npos);
+  EXPECT_NE(error_message([&] { (void)acm.allowed(0, 1000); }).find("out of range"), std::string::npos);
 }
 
 TEST(SelfCollision, PairsOverlappingAtHomeAreAllowedAndHomeIsThenFree) {
@@ -258,7 +271,7 @@ TEST(SelfCollision, PairDepthIsTheLargestOverlapWithAnyPartner) {
   EXPECT_EQ(none.num_sphere_pairs(), 0);
   none.evaluate(P, 0.0, r);
   EXPECT_EQ(r.penetration.maxCoeff(), 0.0);
-  EXPECT_NE(thrown_message([&] { pairs.evaluate(Matrix3X<double>(3, 3), 0.0, r); }).find("centres P"),
+  EXPECT_NE(error_message([&] { pairs.evaluate(Matrix3X<double>(3, 3), 0.0, r); }).find("centres P"),
             std::string::npos);
 }
 
@@ -277,15 +290,29 @@ struct TwoLinkScene {
   }
 };
 
+// The report of one configuration with the environment, static-body and self parts in that order.
+template <class R, class FE, class FS>
+CollisionResult<double> report_at(const R& robot, const FE& env, double env_margin, const FS& body, double body_margin,
+                                  const SelfCollisionPairs<double>& self, double padding, const VectorXd& q,
+                                  double self_margin = 0.0) {
+  const auto parts = collision_parts(environment_part(env, env_margin), static_body_part(body, body_margin),
+                                     self_part(self, self_margin));
+  CollisionOptions<double> options;
+  options.padding = padding;
+  CollisionScratch<R> scratch(robot);
+  CollisionResult<double> result(parts.size(), robot.num_spheres());
+  collision_report(robot, parts, options, q, scratch, result);
+  return result;
+}
+
 TEST(CollisionReport, SphereHalfInsideABoxAndEachClamp) {
   // Box face at x = 1.6: sphere 1 (r 0.2 at x = 1.5) has d = 0.1, d_p = r - d = 0.1 = r/2.
   TwoLinkScene s(1.6);
   const SelfCollisionPairs<double> self(s.robot, s.acm, 0.0);
-  auto fields = make_collision_fields(s.box, 0.0, s.nothing, 0.0, 0.0);
-  CollisionReport<TwoLinkRobot> report(s.robot);
-  collision_report(s.robot, fields, self, Eigen::Vector2d(0, 0), report);
+  const VectorXd q0 = VectorXd::Zero(2);
+  auto report = report_at(s.robot, s.box, 0.0, s.nothing, 0.0, self, 0.0, q0);
   const double total = ball(0.1) + ball(0.2);
-  const auto& e = report.environment;
+  const auto& e = report[0];
   EXPECT_NEAR(e.min_clearance, -0.1, 1e-12);
   EXPECT_EQ(e.closest_sphere, 1);
   EXPECT_NEAR(e.penetration(1), 0.1, 1e-12);
@@ -294,35 +321,31 @@ TEST(CollisionReport, SphereHalfInsideABoxAndEachClamp) {
   EXPECT_NEAR(e.eta, (ball(0.2) - ball(0.1)) / total, 1e-12);
   EXPECT_EQ(e.colliding, 1);
   EXPECT_TRUE(report.in_collision());
-  EXPECT_EQ(report.static_body.min_clearance, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(report[1].min_clearance, std::numeric_limits<double>::infinity());
 
   // Margin and padding move the reference: with padding 0.02 and margin 0.03 the depth is
   // 0.1 + 0.05 and the clearance -0.12.
   const SelfCollisionPairs<double> self_padded(s.robot, s.acm, 0.02);
-  fields = make_collision_fields(s.box, 0.03, s.nothing, 0.0, 0.02);
-  collision_report(s.robot, fields, self_padded, Eigen::Vector2d(0, 0), report);
-  EXPECT_NEAR(report.environment.penetration(1), 0.15, 1e-12);
-  EXPECT_NEAR(report.environment.min_clearance, -0.12, 1e-12);
-  EXPECT_NEAR(report.environment.penetration_sum, 0.15, 1e-12);
+  report = report_at(s.robot, s.box, 0.03, s.nothing, 0.0, self_padded, 0.02, q0);
+  EXPECT_NEAR(report[0].penetration(1), 0.15, 1e-12);
+  EXPECT_NEAR(report[0].min_clearance, -0.12, 1e-12);
+  EXPECT_NEAR(report[0].penetration_sum, 0.15, 1e-12);
 
   // Centre inside the box (face at 1.4): depth 0.3 > r is reported unclamped, the volume clamps
   // to the whole sphere.
   TwoLinkScene deep(1.4);
-  fields = make_collision_fields(deep.box, 0.0, deep.nothing, 0.0, 0.0);
-  collision_report(deep.robot, fields, self, Eigen::Vector2d(0, 0), report);
-  EXPECT_NEAR(report.environment.penetration(1), 0.3, 1e-12);
-  EXPECT_NEAR(report.environment.overlap_volume, ball(0.2), 1e-12);
+  report = report_at(deep.robot, deep.box, 0.0, deep.nothing, 0.0, self, 0.0, q0);
+  EXPECT_NEAR(report[0].penetration(1), 0.3, 1e-12);
+  EXPECT_NEAR(report[0].overlap_volume, ball(0.2), 1e-12);
   // Both spheres whole: eta = 1 exactly.
   TwoLinkScene all(0.0, 3.0);
-  fields = make_collision_fields(all.box, 0.0, all.nothing, 0.0, 0.0);
-  collision_report(all.robot, fields, self, Eigen::Vector2d(0, 0), report);
-  EXPECT_NEAR(report.environment.eta, 1.0, 1e-12);
+  report = report_at(all.robot, all.box, 0.0, all.nothing, 0.0, self, 0.0, q0);
+  EXPECT_NEAR(report[0].eta, 1.0, 1e-12);
   // Far: no penetration, eta 0, clearance exact.
   TwoLinkScene far(2.5);
-  fields = make_collision_fields(far.box, 0.0, far.nothing, 0.0, 0.0);
-  collision_report(far.robot, fields, self, Eigen::Vector2d(0, 0), report);
-  EXPECT_EQ(report.environment.eta, 0.0);
-  EXPECT_NEAR(report.environment.min_clearance, 0.8, 1e-12);
+  report = report_at(far.robot, far.box, 0.0, far.nothing, 0.0, self, 0.0, q0);
+  EXPECT_EQ(report[0].eta, 0.0);
+  EXPECT_NEAR(report[0].min_clearance, 0.8, 1e-12);
   EXPECT_FALSE(report.in_collision());
 }
 
@@ -331,27 +354,26 @@ TEST(CollisionReport, SelfPartClampsEachSphereToItsRadius) {
   AllowedCollisionMatrix acm(3);
   const SelfCollisionPairs<double> self(robot, acm, 0.0, 1.0);
   PrimitiveUnion<double> nothing;
-  auto fields = make_collision_fields(nothing, 0.0, nothing, 0.0, 0.0);
-  CollisionReport<TwoLinkRobot> report(robot);
   // The centres are cos(q2 / 2) apart: 1 m stretched out, no overlap.
-  collision_report(robot, fields, self, Eigen::Vector2d(0, 0), report);
-  EXPECT_EQ(report.self.overlap_volume, 0.0);
+  auto report = report_at(robot, nothing, 0.0, nothing, 0.0, self, 0.0, VectorXd::Zero(2));
+  EXPECT_EQ(report[2].overlap_volume, 0.0);
   // Fold until the centres are 0.15 apart: overlap 0.1 + 0.2 - 0.15 = 0.15 -> sphere 0 (r 0.1)
   // clamps to whole, sphere 1 (r 0.2) has d_p = 0.15.
-  collision_report(robot, fields, self, Eigen::Vector2d(0.3, 2 * std::acos(0.15)), report);
-  EXPECT_NEAR(report.self.penetration(0), 0.15, 1e-9);
-  EXPECT_NEAR(report.self.penetration(1), 0.15, 1e-9);
+  report = report_at(robot, nothing, 0.0, nothing, 0.0, self, 0.0, Eigen::Vector2d(0.3, 2 * std::acos(0.15)));
+  EXPECT_NEAR(report[2].penetration(0), 0.15, 1e-9);
+  EXPECT_NEAR(report[2].penetration(1), 0.15, 1e-9);
   const double v1 = ball(0.2) - ball(0.05);
-  EXPECT_NEAR(report.self.overlap_volume, ball(0.1) + v1, 1e-9);
-  EXPECT_NEAR(report.self.eta, (ball(0.1) + v1) / (ball(0.1) + ball(0.2)), 1e-9);
-  EXPECT_EQ(report.self.colliding, 1);
+  EXPECT_NEAR(report[2].overlap_volume, ball(0.1) + v1, 1e-9);
+  EXPECT_NEAR(report[2].eta, (ball(0.1) + v1) / (ball(0.1) + ball(0.2)), 1e-9);
+  EXPECT_EQ(report[2].colliding, 1);
 }
 
 // A voxel shelf-like environment and a static-body field from the Centauro model.
 struct CentauroWorld {
-  SphereRobot<double> robot{centauro()};
+  SphereRobot<double> robot{centauro(), {"left_hand_tcp", "right_hand_tcp"}};
   VoxelSdf<double> env;
   StaticBodyField<double> body;
+  SelfCollisionPairs<double> self;
   static VoxelSdf<double> make_env() {
     GridSpec<double> spec;
     spec.min_G = Vector3d(-0.2, -1.0, -0.3);
@@ -363,54 +385,60 @@ struct CentauroWorld {
     grid.add(Box<double>(Pose<double>{Matrix3<double>::Identity(), Vector3d(0.6, 0.3, 0.9)}, Vector3d(0.1, 0.1, 0.6)));
     return VoxelSdf<double>(grid);
   }
-  CentauroWorld() : env(make_env()), body(centauro(), StaticBodyOptions<double>{}) {}
   // The report's inputs as the planner sets them up: rigid and adjacent links allowed, 1 cm
   // padding, margins 5 cm (environment) and 1 cm (static body), each arm's first link masked out
   // of the static-body test.
-  [[nodiscard]] SelfCollisionPairs<double> self_pairs() const {
-    return SelfCollisionPairs<double>(robot, AllowedCollisionMatrix::adjacent_and_rigid(centauro()), 0.01);
+  CentauroWorld()
+      : env(make_env()),
+        body(centauro(), StaticBodyOptions<double>{}),
+        self(robot, AllowedCollisionMatrix::adjacent_and_rigid(centauro()), 0.01) {}
+  [[nodiscard]] auto parts() const {
+    return collision_parts(environment_part(env, 0.05), static_body_part(body.field(), 0.01, body.sphere_mask(robot)),
+                           self_part(self));
   }
-  [[nodiscard]] CollisionFields<VoxelSdf<double>, VoxelSdf<double>> masked_fields() const {
-    auto fields = make_collision_fields(env, 0.05, body.field(), 0.01, 0.01);
-    fields.static_body_spheres = body.sphere_mask(robot);
-    return fields;
+  [[nodiscard]] static CollisionOptions<double> options() {
+    CollisionOptions<double> o;
+    o.padding = 0.01;
+    return o;
   }
 };
 
 TEST(CollisionReport, LowerBoundPathEqualsEvaluatingEverySphere) {
   const CentauroWorld w;
-  const SelfCollisionPairs<double> self = w.self_pairs();
-  const auto fields = w.masked_fields();
-  CollisionReport<SphereRobot<double>> fast(w.robot), full(w.robot);
-  full.all_distances = true;
+  const auto parts = w.parts();
+  CollisionScratch<SphereRobot<double>> scratch(w.robot);
+  CollisionResult<double> fast(3, 112), full(3, 112);
+  auto fast_options = w.options(), full_options = w.options();
+  full_options.all_distances = true;
   Rng rng(13);
   Index exact_fast = 0, exact_full = 0, hits = 0;
   for (int t = 0; t < 300; ++t) {
     const VectorXd q = random_q(w.robot, rng);
-    collision_report(w.robot, fields, self, q, fast);
-    collision_report(w.robot, fields, self, q, full);
+    collision_report(w.robot, parts, full_options, q, scratch, full);
+    collision_report(w.robot, parts, fast_options, q, scratch, fast);
+    const Matrix3X<double> centers = scratch.centers_of(0);
     const VoxelSdf<double>* field_of[2] = {&w.env, &w.body.field()};
-    int part = 0;
-    for (auto [a, b] : {std::pair{&fast.environment, &full.environment}, std::pair{&fast.static_body, &full.static_body}}) {
+    for (std::size_t part = 0; part < 2; ++part) {
+      const auto* a = &fast[part];
+      const auto* b = &full[part];
       ASSERT_EQ(a->min_clearance, b->min_clearance);
       ASSERT_TRUE(a->min_clearance_exact);
       // The closest sphere may differ on ties (two spheres outside the region); its clearance may not.
       const Index c = a->closest_sphere;
       ASSERT_GE(c, 0);
-      ASSERT_EQ(field_of[part++]->distance(fast.centers.col(c)) - w.robot.radii()(c) - 0.01, a->min_clearance);
+      ASSERT_EQ(field_of[part]->distance(centers.col(c)) - w.robot.radii()(c) - 0.01, a->min_clearance);
       ASSERT_EQ((a->penetration - b->penetration).cwiseAbs().maxCoeff(), 0.0);
       ASSERT_NEAR(a->overlap_volume, b->overlap_volume, 1e-12 * (1 + b->overlap_volume));
       ASSERT_EQ(a->colliding, b->colliding);
       ASSERT_EQ(a->outside_count, b->outside_count);
     }
-    exact_fast += fast.environment.exact_queries;
-    exact_full += full.environment.exact_queries;
-    hits += fast.environment.within_margin > 0;
+    exact_fast += fast[0].exact_queries;
+    exact_full += full[0].exact_queries;
+    hits += fast[0].within_margin > 0;
     // Brute-force check of the environment part against the field directly.
     double best = std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < 112; ++i)
-      best = std::min(best, w.env.distance(fast.centers.col(i)) - w.robot.radii()(i) - 0.01);
-    ASSERT_EQ(fast.environment.min_clearance, best);
+    for (Index i = 0; i < 112; ++i) best = std::min(best, w.env.distance(centers.col(i)) - w.robot.radii()(i) - 0.01);
+    ASSERT_EQ(fast[0].min_clearance, best);
   }
   EXPECT_GT(hits, 10);
   EXPECT_LT(exact_fast, exact_full);  // the bounds saved work
@@ -420,18 +448,21 @@ TEST(CollisionReport, LowerBoundPathEqualsEvaluatingEverySphere) {
 // the activation distance, and otherwise a bound that is itself above it; penetrations never differ.
 TEST(CollisionReport, ActivationDistanceKeepsTheMinimumExactBelowIt) {
   const CentauroWorld w;
-  const SelfCollisionPairs<double> self = w.self_pairs();
-  const auto fields = w.masked_fields();
-  CollisionReport<SphereRobot<double>> fast(w.robot), full(w.robot);
-  fast.activation_distance = 0.1;
-  full.all_distances = true;
+  const auto parts = w.parts();
+  CollisionScratch<SphereRobot<double>> scratch(w.robot);
+  CollisionResult<double> fast(3, 112), full(3, 112);
+  auto fast_options = w.options(), full_options = w.options();
+  fast_options.activation_distance = 0.1;
+  full_options.all_distances = true;
   Rng rng(29);
   Index exact = 0, bounded = 0, saved = 0;
   for (int t = 0; t < 300; ++t) {
     const VectorXd q = random_q(w.robot, rng);
-    collision_report(w.robot, fields, self, q, fast);
-    collision_report(w.robot, fields, self, q, full);
-    for (auto [a, b] : {std::pair{&fast.environment, &full.environment}, std::pair{&fast.static_body, &full.static_body}}) {
+    collision_report(w.robot, parts, fast_options, q, scratch, fast);
+    collision_report(w.robot, parts, full_options, q, scratch, full);
+    for (std::size_t part = 0; part < 2; ++part) {
+      const auto* a = &fast[part];
+      const auto* b = &full[part];
       ASSERT_EQ((a->penetration - b->penetration).cwiseAbs().maxCoeff(), 0.0);
       ASSERT_EQ(a->colliding, b->colliding);
       ASSERT_EQ(a->outside_count, b->outside_count);
@@ -498,49 +529,209 @@ TEST(CollisionReport, EveryBlockSizeBoundsTheFieldAndBadSizesAreRejected) {
     previous_mean = lb.mean();
   }
   for (Index bad : {0, 1, 3, 12, 128})
-    EXPECT_NE(thrown_message([&] { VoxelSdf<double>(grid, bad); }).find("block_size"), std::string::npos) << bad;
+    EXPECT_NE(error_message([&] { VoxelSdf<double>(grid, bad); }).find("block_size"), std::string::npos) << bad;
 }
 
-TEST(CollisionReport, AllocatesNothingAndRejectsBadInput) {
+TEST(CollisionReport, AllocatesNothingAndGradientsMatchTheField) {
   const CentauroWorld w;
-  const auto acm = AllowedCollisionMatrix::adjacent_and_rigid(centauro());
-  const SelfCollisionPairs<double> self(w.robot, acm, 0.01);
-  auto fields = make_collision_fields(w.env, 0.05, w.body.field(), 0.01, 0.01);
-  CollisionReport<SphereRobot<double>> report(w.robot);
+  const auto parts = w.parts();
+  auto options = w.options();
+  CollisionScratch<SphereRobot<double>> scratch(w.robot);
+  CollisionResult<double> report(parts.size(), w.robot.num_spheres());
   const VectorXd q = w.robot.model().neutral_configuration();
-  collision_report(w.robot, fields, self, q, report);  // warm-up (first use)
-  report.gradients = true;
-  collision_report(w.robot, fields, self, q, report);
+  collision_report(w.robot, parts, options, q, scratch, report);  // warm-up (first use)
+  options.gradients = true;
+  collision_report(w.robot, parts, options, q, scratch, report);
   for (bool gradients : {false, true}) {
-    report.gradients = gradients;
+    options.gradients = gradients;
     motiongen::test::AllocationCounter guard;
-    collision_report(w.robot, fields, self, q, report);
+    collision_report(w.robot, parts, options, q, scratch, report);
     EXPECT_EQ(guard.count(), 0u) << "gradients " << gradients;
   }
   // Gradients agree with finite differences of the field at the sphere centres.
   for (Index i = 0; i < 112; i += 17) {
-    const Vector3d c = report.centers.col(i);
+    const Vector3d c = scratch.centers_of(0).col(i);
     Vector3d fd;
     for (int a = 0; a < 3; ++a) {
       Vector3d e = Vector3d::Zero();
       e(a) = 1e-6;
       fd(a) = (w.env.distance(c + e) - w.env.distance(c - e)) / 2e-6;
     }
-    EXPECT_LT((fd - report.gradient_env.col(i)).norm(), 1e-5);
+    EXPECT_LT((fd - report[0].gradient.col(i)).norm(), 1e-5);
   }
-  EXPECT_NE(thrown_message([&] { collision_report(w.robot, fields, self, VectorXd::Zero(3), report); }).find("q"),
-            std::string::npos);
-  auto bad = fields;
-  bad.environment_margin = -0.1;
-  EXPECT_NE(thrown_message([&] { collision_report(w.robot, bad, self, q, report); }).find(">= 0"), std::string::npos);
-  bad = fields;
-  bad.static_body_spheres.assign(5, 1);
-  EXPECT_NE(thrown_message([&] { collision_report(w.robot, bad, self, q, report); }).find("static_body_spheres"),
-            std::string::npos);
-  bad = fields;
-  bad.padding = 0.02;
-  EXPECT_NE(thrown_message([&] { collision_report(w.robot, bad, self, q, report); }).find("padding"),
-            std::string::npos);
+}
+
+// A batch of K configurations gives, for each, exactly the single-configuration report; one
+// scratch serves batches of different sizes (growing once), and a repeated batch allocates nothing.
+TEST(CollisionReport, BatchEqualsPerConfigurationAndScratchIsReused) {
+  const CentauroWorld w;
+  const Sphere<double> held(Pose<double>{}, 0.05);  // a ball in the left hand's TCP frame
+  const Pose<double> X_F_O{Matrix3<double>::Identity(), Vector3d(0, 0, 0.1)};
+  const auto parts = collision_parts(environment_part(w.env, 0.05),
+                                     static_body_part(w.body.field(), 0.01, w.body.sphere_mask(w.robot)),
+                                     self_part(w.self), attached_part(held, 0, X_F_O, 0.02));
+  Rng rng(41);
+  constexpr Index K = 20;
+  MatrixX<double> Q(w.robot.dof(), K);
+  for (Index k = 0; k < K; ++k) Q.col(k) = random_q(w.robot, rng);
+  for (bool gradients : {false, true}) {
+    auto options = w.options();
+    options.gradients = gradients;
+    CollisionScratch<SphereRobot<double>> scratch(w.robot);  // made for one configuration: grows
+    auto batch = make_collision_results(w.robot, parts, K);
+    collision_report(w.robot, parts, options, Q, scratch, batch);
+    CollisionScratch<SphereRobot<double>> single_scratch(w.robot);
+    CollisionResult<double> single(parts.size(), w.robot.num_spheres());
+    for (Index k = 0; k < K; ++k) {
+      collision_report(w.robot, parts, options, Q.col(k), single_scratch, single);
+      ASSERT_EQ((scratch.centers_of(k) - single_scratch.centers_of(0)).cwiseAbs().maxCoeff(), 0.0);
+      const auto& b = batch[static_cast<std::size_t>(k)];
+      for (std::size_t p = 0; p < parts.size(); ++p) {
+        ASSERT_EQ(b[p].min_clearance, single[p].min_clearance) << "configuration " << k << " part " << p;
+        ASSERT_EQ(b[p].closest_sphere, single[p].closest_sphere);
+        ASSERT_EQ(b[p].penetration, single[p].penetration);
+        ASSERT_EQ(b[p].eta, single[p].eta);
+        ASSERT_EQ(b[p].colliding, single[p].colliding);
+        ASSERT_EQ(b[p].exact_queries, single[p].exact_queries);
+        if (gradients && p != 2) {
+          ASSERT_EQ(b[p].gradient, single[p].gradient);
+        }
+      }
+    }
+    // The grown scratch, reused for a smaller and then the same batch: same answers, no allocation.
+    auto three = make_collision_results(w.robot, parts, 3);
+    collision_report(w.robot, parts, options, Q.leftCols(3), scratch, three);
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_EQ(three[k][0].min_clearance, batch[k][0].min_clearance);
+    {
+      motiongen::test::AllocationCounter guard;
+      collision_report(w.robot, parts, options, Q, scratch, batch);
+      EXPECT_EQ(guard.count(), 0u) << "gradients " << gradients;
+    }
+  }
+}
+
+// An attached field moves with its frame: on the two-link arm a ball of radius 0.1 held 0.2 m
+// along the tip frame's x axis is tested against sphere 0 (r 0.1, at the middle of link 1).
+TEST(CollisionReport, AttachedFieldFollowsItsFrame) {
+  TwoLinkScene s(2.5);
+  const SelfCollisionPairs<double> self(s.robot, s.acm, 0.0);
+  const Sphere<double> ball_O(Pose<double>{}, 0.1);
+  const Pose<double> X_F_O{Matrix3<double>::Identity(), Vector3d(0.2, 0, 0)};
+  const std::vector<std::uint8_t> only_sphere0 = {1, 0};
+  const auto without = collision_parts(environment_part(s.box, 0.0), self_part(self));
+  const auto with = collision_parts(environment_part(s.box, 0.0), self_part(self),
+                                    attached_part(ball_O, 0, X_F_O, 0.05, only_sphere0));
+  CollisionOptions<double> options;
+  options.gradients = true;
+  CollisionScratch<TwoLinkRobot> scratch(s.robot);
+  CollisionResult<double> a(without.size(), 2), b(with.size(), 2);
+  // Stretched out: the ball is at (1.7, 0, 0), 1.2 m from sphere 0: clearance 1.0.
+  collision_report(s.robot, with, options, Eigen::Vector2d(0, 0), scratch, b);
+  EXPECT_NEAR(b[2].min_clearance, 1.0, 1e-12);
+  EXPECT_EQ(b[2].penetration_sum, 0.0);
+  // q2 = pi/2: the tip is at (1, 0.5) facing +y, the ball at (1, 0.7); sphere 0 at (0.5, 0).
+  const Eigen::Vector2d q(0, std::numbers::pi / 2);
+  collision_report(s.robot, without, options, q, scratch, a);
+  collision_report(s.robot, with, options, q, scratch, b);
+  const Vector3d offset(-0.5, -0.7, 0);
+  EXPECT_NEAR(b[2].min_clearance, offset.norm() - 0.2, 1e-12);
+  EXPECT_EQ(b[2].closest_sphere, 0);
+  EXPECT_LT((b[2].gradient.col(0) - offset.normalized()).norm(), 1e-12);  // rotated back to the world
+  EXPECT_EQ(b[2].distance(1), std::numeric_limits<double>::infinity());  // masked out
+  // The other parts are the same with and without it.
+  for (std::size_t p = 0; p < 2; ++p) EXPECT_EQ(a[p].min_clearance, b[p].min_clearance);
+  // Folded (q2 = pi): the tip is on sphere 0 facing -x, the ball at (0.3, 0): 0.2 apart, so the
+  // spheres touch (clearance 0) and the margin 0.05 gives d_p = 0.05.
+  collision_report(s.robot, with, options, Eigen::Vector2d(0, std::numbers::pi), scratch, b);
+  EXPECT_NEAR(b[2].min_clearance, 0.0, 1e-12);
+  EXPECT_NEAR(b[2].penetration(0), 0.05, 1e-12);
+  EXPECT_EQ(b[2].within_margin, 1);
+  EXPECT_GT(b[2].eta, 0.0);
+  EXPECT_GT(b.min_clearance(), -1e-12);
+  collision_report(s.robot, without, options, Eigen::Vector2d(0, std::numbers::pi), scratch, a);
+  EXPECT_GT(a.min_clearance(), b.min_clearance());
+}
+
+TEST(CollisionReport, BadInputNamesWhatIsWrong) {
+  const CentauroWorld w;
+  const auto parts = w.parts();
+  const auto options = w.options();
+  CollisionScratch<SphereRobot<double>> scratch(w.robot);
+  auto results = make_collision_results(w.robot, parts, 4);
+  MatrixX<double> Q = MatrixX<double>::Zero(w.robot.dof(), 4);
+  const auto message = [&](auto&& f) { return motiongen::test::error_message(f); };
+  using ::testing::HasSubstr;
+  EXPECT_THAT(message([&] { collision_report(w.robot, parts, options, MatrixX<double>::Zero(3, 4), scratch, results); }),
+              HasSubstr("Q must have one row per joint"));
+  Q(2, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(message([&] { collision_report(w.robot, parts, options, Q, scratch, results); }),
+              HasSubstr("Q(2, 3) (joint 2 of configuration 3) is not finite"));
+  Q(2, 3) = 0;
+  auto three = make_collision_results(w.robot, parts, 3);
+  EXPECT_THAT(message([&] { collision_report(w.robot, parts, options, Q, scratch, three); }),
+              HasSubstr("results has 3 entries, Q has 4 configurations"));
+  const auto two_parts = collision_parts(environment_part(w.env, 0.05), self_part(w.self));
+  EXPECT_THAT(message([&] { collision_report(w.robot, two_parts, options, Q, scratch, results); }),
+              HasSubstr("results[0] was made for 3 parts, the call has 2"));
+  EXPECT_THAT(message([&] { collision_report(w.robot, collision_parts(environment_part(w.env, -0.1)), options, Q,
+                                             scratch, results); }),
+              HasSubstr("part 0 (environment): margin must be finite and >= 0"));
+  EXPECT_THAT(message([&] {
+                collision_report(w.robot, collision_parts(self_part(w.self), static_body_part(w.env, 0.0, {1, 1, 1})),
+                                 options, Q.col(0), scratch, results[0]);
+              }),
+              HasSubstr("part 1 (static body): the sphere mask has 3 entries, the robot 112 spheres"));
+  auto padded = options;
+  padded.padding = 0.02;
+  EXPECT_THAT(message([&] { collision_report(w.robot, parts, padded, Q, scratch, results); }),
+              HasSubstr("part 2 (self): the pairs use padding 0.01, the options 0.02"));
+  const Sphere<double> held(Pose<double>{}, 0.05);
+  EXPECT_THAT(message([&] {
+                collision_report(w.robot, collision_parts(attached_part(held, 2, Pose<double>{}, 0.0)), options,
+                                 Q.col(0), scratch, results[0]);
+              }),
+              HasSubstr("part 0 (attached field): frame 2 is not one the robot reports (it reports 2)"));
+  const SphereRobot<double> plain(centauro());  // no frames reported
+  CollisionScratch<SphereRobot<double>> wrong(plain);
+  EXPECT_THAT(message([&] { collision_report(w.robot, parts, options, Q, wrong, results); }),
+              HasSubstr("the scratch was made for a robot with 112 spheres and 0 frames, this one has 112 and 2"));
+}
+
+// The same pass that computes the sphere centres gives the requested frames' poses, equal to
+// forward_kinematics + frame_pose; an unknown frame name is an error naming it.
+TEST(SphereRobot, ReportsRequestedFramePosesFromTheSamePass) {
+  const SphereRobot<double> robot(centauro(), {"left_hand_tcp", "right_hand_tcp", "torso_2"});
+  ASSERT_EQ(robot.num_frames(), 3);
+  EXPECT_EQ(robot.frame_slot("right_hand_tcp"), 1);
+  auto data = robot.make_data();
+  kinematics::Data<double> full(centauro());
+  Rng rng(43);
+  constexpr Index K = 5;
+  MatrixX<double> Q(robot.dof(), K);
+  for (Index k = 0; k < K; ++k) Q.col(k) = random_q(robot, rng);
+  Matrix3X<double> P(3, 112 * K), P_only(3, 112 * K);
+  std::vector<Pose<double>> X(3 * K);
+  {
+    motiongen::test::AllocationCounter guard;
+    sphere_centers(robot, data, Q, P, std::span<Pose<double>>(X));
+    EXPECT_EQ(guard.count(), 0u);
+  }
+  sphere_centers(robot, data, Q, P_only);
+  EXPECT_EQ(P, P_only);
+  for (Index k = 0; k < K; ++k) {
+    kinematics::forward_kinematics(centauro(), full, Q.col(k));
+    for (int f = 0; f < 3; ++f) {
+      const Pose<double>& expected = kinematics::frame_pose(centauro(), full, centauro().frame_index(robot.frame_name(f)));
+      const Pose<double>& got = X[static_cast<std::size_t>(k * 3 + f)];
+      ASSERT_LT((got.p - expected.p).norm(), 1e-12) << robot.frame_name(f);
+      ASSERT_LT((got.R - expected.R).norm(), 1e-12) << robot.frame_name(f);
+    }
+  }
+  std::vector<Pose<double>> short_X(2);
+  EXPECT_THAT(motiongen::test::error_message([&] { sphere_centers(robot, data, Q, P, std::span<Pose<double>>(short_X)); }),
+              ::testing::HasSubstr("X must hold frames x configurations = 3 x 5 poses, got 2"));
+  EXPECT_THAT(motiongen::test::error_message([&] { SphereRobot<double>(centauro(), {"no_such_frame"}); }),
+              ::testing::HasSubstr("no frame named 'no_such_frame'"));
 }
 
 TEST(StaticBody, FieldCoversTheModelsStaticShapesAndMasksFirstArmLinks) {
@@ -633,7 +824,7 @@ TEST(StaticBody, OpenMeshOnAStaticLinkIsAnErrorNamingTheElement) {
             "<mesh filename=\"open.stl\"/></geometry></collision></link></robot>\n";
   }
   const kinematics::Model<double> m = kinematics::load_urdf_file(dir / "open.urdf");
-  const std::string msg = thrown_message([&] { StaticBodyField<double>(m, StaticBodyOptions<double>{}); });
+  const std::string msg = error_message([&] { StaticBodyField<double>(m, StaticBodyOptions<double>{}); });
   std::filesystem::remove_all(dir);
   EXPECT_NE(msg.find("opened"), std::string::npos) << msg;
   EXPECT_NE(msg.find("lid"), std::string::npos) << msg;

@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "error_message.hpp"
 #include "sdf_test_util.hpp"
 
 #include "motiongen/collision/edt.hpp"
@@ -19,7 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using Eigen::Vector3d;
-using test::thrown_message;
+using motiongen::test::error_message;
 
 // ---- EDT ----------------------------------------------------------------------------------
 
@@ -104,11 +105,11 @@ TEST(Edt, EmptyAndFullGridsAreCappedAtTheDiagonal) {
 }
 
 TEST(Edt, RejectsWrongSizes) {
-  EXPECT_THAT(thrown_message([] { signed_distance_transform(std::vector<std::uint8_t>(10, 0), GridDims(2, 2, 2)); }),
+  EXPECT_THAT(error_message([] { signed_distance_transform(std::vector<std::uint8_t>(10, 0), GridDims(2, 2, 2)); }),
               HasSubstr("expected size 8, got 10"));
-  EXPECT_THAT(thrown_message([] { signed_distance_transform({}, GridDims(0, 2, 2)); }), HasSubstr("dims must be >= 1"));
+  EXPECT_THAT(error_message([] { signed_distance_transform({}, GridDims(0, 2, 2)); }), HasSubstr("dims must be >= 1"));
   std::vector<float> f(3);
-  EXPECT_THAT(thrown_message([&] { squared_distance_transform(f, GridDims(2, 2, 2)); }), HasSubstr("f (dims.prod()"));
+  EXPECT_THAT(error_message([&] { squared_distance_transform(f, GridDims(2, 2, 2)); }), HasSubstr("f (dims.prod()"));
 }
 
 // ---- Primitives ---------------------------------------------------------------------------
@@ -185,28 +186,28 @@ TEST(Primitives, UnionIsTheMinimumAndEmptyUnionIsFree) {
 
 TEST(Primitives, RejectBadInput) {
   Pose<double> X;
-  EXPECT_THAT(thrown_message([&] { Box<double>(X, {0.1, -0.2, 0.3}); }), HasSubstr("Box: every side length must be positive"));
-  EXPECT_THAT(thrown_message([&] { Box<double>(X, {0.1, NAN, 0.3}); }), HasSubstr("Box: size: entry 1 is nan"));
-  EXPECT_THAT(thrown_message([&] { Sphere<double>(X, 0.0); }), HasSubstr("Sphere: radius must be positive"));
-  EXPECT_THAT(thrown_message([&] { Cylinder<double>(X, 0.1, -1.0); }), HasSubstr("Cylinder: length must be positive"));
-  EXPECT_THAT(thrown_message([&] { Capsule<double>(X, 0.1, -1.0); }), HasSubstr("Capsule: length must be finite and >= 0"));
+  EXPECT_THAT(error_message([&] { Box<double>(X, {0.1, -0.2, 0.3}); }), HasSubstr("Box: every side length must be positive"));
+  EXPECT_THAT(error_message([&] { Box<double>(X, {0.1, NAN, 0.3}); }), HasSubstr("Box: size: entry 1 is nan"));
+  EXPECT_THAT(error_message([&] { Sphere<double>(X, 0.0); }), HasSubstr("Sphere: radius must be positive"));
+  EXPECT_THAT(error_message([&] { Cylinder<double>(X, 0.1, -1.0); }), HasSubstr("Cylinder: length must be positive"));
+  EXPECT_THAT(error_message([&] { Capsule<double>(X, 0.1, -1.0); }), HasSubstr("Capsule: length must be finite and >= 0"));
   Pose<double> scaled;
   scaled.R *= 1.01;
-  EXPECT_THAT(thrown_message([&] { Sphere<double>(scaled, 0.1); }), HasSubstr("Sphere: pose X_W_S.R is not a rotation"));
+  EXPECT_THAT(error_message([&] { Sphere<double>(scaled, 0.1); }), HasSubstr("Sphere: pose X_W_S.R is not a rotation"));
   Pose<double> nan_pose;
   nan_pose.p.y() = NAN;
-  EXPECT_THAT(thrown_message([&] { Capsule<double>(nan_pose, 0.1, 1.0); }), HasSubstr("Capsule: pose X_W_S.p: entry 1 is nan"));
+  EXPECT_THAT(error_message([&] { Capsule<double>(nan_pose, 0.1, 1.0); }), HasSubstr("Capsule: pose X_W_S.p: entry 1 is nan"));
   const Sphere<double> s(Vector3d::Zero(), 0.1);
-  EXPECT_THAT(thrown_message([&] { (void)s.distance(Vector3d(0, NAN, 0)); }), HasSubstr("Sphere::distance: query point p_W: entry 1 is nan"));
+  EXPECT_THAT(error_message([&] { (void)s.distance(Vector3d(0, NAN, 0)); }), HasSubstr("Sphere::distance: query point p_W: entry 1 is nan"));
   Matrix3X<double> P(3, 4);
   P.setZero();
   Eigen::VectorXd d(3);
-  EXPECT_THAT(thrown_message([&] { s.distances(P, d); }), HasSubstr("Sphere::distances: output d (one entry per column of P_W): expected size 4, got 3"));
+  EXPECT_THAT(error_message([&] { s.distances(P, d); }), HasSubstr("Sphere::distances: output d (one entry per column of P_W): expected size 4, got 3"));
   d.resize(4);
   Matrix3X<double> G(3, 2);
-  EXPECT_THAT(thrown_message([&] { s.distances(P, d, G); }), HasSubstr("gradients G_W (columns): expected size 4, got 2"));
+  EXPECT_THAT(error_message([&] { s.distances(P, d, G); }), HasSubstr("gradients G_W (columns): expected size 4, got 2"));
   P(2, 3) = INFINITY;
-  EXPECT_THAT(thrown_message([&] { s.distances(P, d); }), HasSubstr("query points P_W: entry (2, 3) is inf"));
+  EXPECT_THAT(error_message([&] { s.distances(P, d); }), HasSubstr("query points P_W: entry (2, 3) is inf"));
 }
 
 }  // namespace

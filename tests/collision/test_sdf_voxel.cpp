@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
+#include "error_message.hpp"
 #include "sdf_test_util.hpp"
 
 #include "motiongen/collision/collision.hpp"
@@ -20,7 +21,7 @@ namespace {
 using ::testing::HasSubstr;
 using Eigen::Vector3d;
 using test::random_point;
-using test::thrown_message;
+using motiongen::test::error_message;
 
 // Documented one-sided bounds at h = 1 cm (README "Accuracy"): grid minus true distance.
 constexpr double kH = 0.01;
@@ -435,32 +436,32 @@ TEST(VoxelSdf, BatchedLowerBoundsEqualOneAtATimeForEveryLayoutCountAndPolicy) {
 
 TEST(VoxelSdf, RejectsBadInput) {
   GridSpec<double> spec{Pose<double>{}, Vector3d::Zero(), Vector3d::Ones(), 0.0};
-  EXPECT_THAT(thrown_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: resolution must be positive"));
+  EXPECT_THAT(error_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: resolution must be positive"));
   spec.resolution = 0.1;
   spec.max_G.y() = -1;
-  EXPECT_THAT(thrown_message([&] { GridGeometry<double> g(spec); }),
+  EXPECT_THAT(error_message([&] { GridGeometry<double> g(spec); }),
               HasSubstr("max_G must exceed min_G on every axis; axis 1 has min 0, max -1"));
   spec.max_G.y() = 1;
   spec.min_G.z() = NAN;
-  EXPECT_THAT(thrown_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: min_G: entry 2 is nan"));
+  EXPECT_THAT(error_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: min_G: entry 2 is nan"));
   spec.min_G.z() = 0;
   spec.X_W_G.R(0, 1) = 0.5;
-  EXPECT_THAT(thrown_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: X_W_G.R is not a rotation"));
+  EXPECT_THAT(error_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: X_W_G.R is not a rotation"));
   spec.X_W_G.R.setIdentity();
   spec.resolution = 1e-4;
-  EXPECT_THAT(thrown_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: too many voxels"));
+  EXPECT_THAT(error_message([&] { GridGeometry<double> g(spec); }), HasSubstr("GridSpec: too many voxels"));
   spec.resolution = 0.1;
   OccupancyGrid<double> grid(spec);
-  EXPECT_THAT(thrown_message([&] { grid.set_occupied(10, 0, 0); }), HasSubstr("voxel (10, 0, 0) outside dims (10, 10, 10)"));
+  EXPECT_THAT(error_message([&] { grid.set_occupied(10, 0, 0); }), HasSubstr("voxel (10, 0, 0) outside dims (10, 10, 10)"));
   Matrix3X<double> P = Matrix3X<double>::Zero(3, 2);
   P(0, 1) = NAN;
-  EXPECT_THAT(thrown_message([&] { grid.add_points(P); }), HasSubstr("add_points: points P_W: entry (0, 1) is nan"));
+  EXPECT_THAT(error_message([&] { grid.add_points(P); }), HasSubstr("add_points: points P_W: entry (0, 1) is nan"));
   const VoxelSdf<double> field(grid);
   Eigen::VectorXd d(1);
-  EXPECT_THAT(thrown_message([&] { field.distances(P, d); }), HasSubstr("VoxelSdf::distances: output d"));
-  EXPECT_THAT(thrown_message([&] { (void)field.distance(Vector3d(NAN, 0, 0)); }),
+  EXPECT_THAT(error_message([&] { field.distances(P, d); }), HasSubstr("VoxelSdf::distances: output d"));
+  EXPECT_THAT(error_message([&] { (void)field.distance(Vector3d(NAN, 0, 0)); }),
               HasSubstr("VoxelSdf::distance: query point p_W: entry 0 is nan"));
-  EXPECT_THAT(thrown_message([&] { (void)field.value(0, -1, 0); }), HasSubstr("VoxelSdf::value: voxel (0, -1, 0)"));
+  EXPECT_THAT(error_message([&] { (void)field.value(0, -1, 0); }), HasSubstr("VoxelSdf::value: voxel (0, -1, 0)"));
 }
 
 }  // namespace

@@ -7,12 +7,15 @@
 // (STOMP's rollouts and OMPL's motion validator call it that way), and gives a per-joint motion
 // bound: no sphere centre moves more than sum_j bound_j |dq_j| along a straight joint-space segment
 // of length dq, so a caller can choose a checking density that guarantees at most delta of sphere
-// travel between two checks.
+// travel between two checks. The same pass also gives the world poses of the frames the robot
+// was asked for (tip frames, an attached object's frame), so orientation and closed-chain costs
+// need no second FK.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,15 +28,19 @@ namespace motiongen::collision {
 
 /// What the planner needs of a robot. `Data` holds every buffer the robot's sphere computation
 /// writes (one per thread). `sphere_centers(robot, data, Q, P)` writes, for the K columns of Q
-/// (dof x K), the S world-frame centres of each configuration into P (3 x S*K, column k*S + s).
+/// (dof x K), the S world-frame centres of each configuration into P (3 x S*K, column k*S + s);
+/// `sphere_centers(robot, data, Q, P, X)` is the same pass that also writes the poses of the
+/// robot's F reported frames into X (F*K poses, entry k*F + f).
 //
-// The canonical signature is
+// The canonical signatures are
 //   void sphere_centers(const R&, R::Data&, const Eigen::Ref<const MatrixX<S>>& Q, Eigen::Ref<Matrix3X<S>> P)
+//   void sphere_centers(const R&, R::Data&, const Eigen::Ref<const MatrixX<S>>& Q, Eigen::Ref<Matrix3X<S>> P,
+//                       std::span<Pose<S>> X)
 // so that a single configuration (a VectorX) and blocks of matrices pass without copies.
 template <class R>
 concept PlanningRobot = requires(const R& robot, typename R::Data& data,
                                  const Eigen::Ref<const MatrixX<typename R::Scalar>>& Q,
-                                 Eigen::Ref<Matrix3X<typename R::Scalar>> P) {
+                                 Eigen::Ref<Matrix3X<typename R::Scalar>> P, std::span<Pose<typename R::Scalar>> X) {
   typename R::Scalar;
   typename R::Data;
   { robot.dof() } -> std::convertible_to<int>;
@@ -48,7 +55,10 @@ concept PlanningRobot = requires(const R& robot, typename R::Data& data,
   // Per joint: how far (metres) any sphere centre can move per radian (or metre) of that joint.
   { robot.motion_bound() } -> std::convertible_to<const VectorX<typename R::Scalar>&>;
   { robot.make_data() } -> std::same_as<typename R::Data>;
+  // How many frames the robot reports (0 is allowed), in a fixed order the implementation documents.
+  { robot.num_frames() } -> std::convertible_to<int>;
   sphere_centers(robot, data, Q, P);
+  sphere_centers(robot, data, Q, P, X);
 };
 
 /// 4/3 pi: the volume of a ball is kBallVolumeFactor r^3.
@@ -89,14 +99,16 @@ class SphereRobot {
     kinematics::Data<S> kin;
   };
 
-  /// All sphere elements of `model`, in the model's element order.
-  explicit SphereRobot(const kinematics::Model<S>& model)
-      : SphereRobot(model, [](const kinematics::CollisionElement<S>&) { return true; }) {}
+  /// All sphere elements of `model`, in the model's element order; `frames` names the model frames
+  /// (links or named frames) whose poses the five-argument sphere_centers reports, in that order.
+  explicit SphereRobot(const kinematics::Model<S>& model, const std::vector<std::string>& frames = {})
+      : SphereRobot(model, [](const kinematics::CollisionElement<S>&) { return true; }, frames) {}
 
   /// The sphere elements for which keep(element) is true.
   template <class Keep>
     requires std::predicate<Keep, const kinematics::CollisionElement<S>&>
-  SphereRobot(const kinematics::Model<S>& model, Keep keep) : model_(model) {
+  SphereRobot(const kinematics::Model<S>& model, Keep keep, const std::vector<std::string>& frames = {})
+      : model_(model) {
     std::vector<S> radius;
     for (const auto& e : model.collision_elements()) {
       if (e.type != kinematics::ShapeType::kSphere || !keep(e)) continue;
@@ -112,6 +124,14 @@ class SphereRobot {
     radii_ = Eigen::Map<const VectorX<S>>(radius.data(), num_spheres());
     lower_ = model.lower_limits();
     upper_ = model.upper_limits();
+    for (const auto& name : frames) {
+      check(model.has_frame(name), "SphereRobot: model '", model.name(), "' has no frame named '", name,
+            "' (asked for in frames)");
+      const int f = model.frame_index(name);
+      frame_names_.push_back(name);
+      frame_link_.push_back(model.frame(f).link);
+      frame_placement_.push_back(model.frame(f).placement);
+    }
     compute_needed_links();
     compute_motion_bound();
   }
@@ -128,6 +148,15 @@ class SphereRobot {
   [[nodiscard]] const VectorX<S>& lower_limits() const { return lower_; }
   [[nodiscard]] const VectorX<S>& upper_limits() const { return upper_; }
   [[nodiscard]] const VectorX<S>& motion_bound() const { return bound_; }
+  /// The frames given at construction, whose poses the five-argument sphere_centers reports.
+  [[nodiscard]] int num_frames() const { return static_cast<int>(frame_names_.size()); }
+  [[nodiscard]] const std::string& frame_name(int f) const { return frame_names_[checked_frame(f)]; }
+  /// Index of a reported frame by name, or an error naming it.
+  [[nodiscard]] int frame_slot(const std::string& name) const {
+    for (std::size_t f = 0; f < frame_names_.size(); ++f)
+      if (frame_names_[f] == name) return static_cast<int>(f);
+    fail("SphereRobot: frame '", name, "' was not asked for at construction (reported frames: ", num_frames(), ")");
+  }
   /// Index of the sphere with this name, or an error naming it.
   [[nodiscard]] Index sphere_index(const std::string& name) const {
     for (std::size_t s = 0; s < names_.size(); ++s)
@@ -143,11 +172,7 @@ class SphereRobot {
   /// friend, found by argument-dependent lookup, so Eigen arguments convert to the Refs.)
   friend void sphere_centers(const SphereRobot& robot, Data& data, const Eigen::Ref<const MatrixX<S>>& Q,
                              Eigen::Ref<Matrix3X<S>> P) {
-    check_data(robot.model_, data.kin, "sphere_centers");
-    check(Q.rows() == robot.dof(), "sphere_centers: Q must have one row per joint (", robot.dof(), "), got ",
-          Q.rows(), " rows");
-    check_size(P.cols(), robot.num_spheres() * Q.cols(), "sphere_centers: P (columns = spheres x configurations)");
-    if (!Q.allFinite()) check_finite(Q, "sphere_centers: Q");
+    robot.check_batch(data, Q, P);
     const Index n = robot.num_spheres();
     for (Index k = 0; k < Q.cols(); ++k) {
       auto block = P.middleCols(k * n, n);
@@ -155,9 +180,35 @@ class SphereRobot {
     }
   }
 
-  /// Links whose poses sphere_centers computes (those carrying spheres and their ancestors), in
+  /// The same pass, also writing the poses of the frames given at construction: X (F*K poses)
+  /// gets configuration k's frame f at k*F + f. Allocation-free.
+  friend void sphere_centers(const SphereRobot& robot, Data& data, const Eigen::Ref<const MatrixX<S>>& Q,
+                             Eigen::Ref<Matrix3X<S>> P, std::span<Pose<S>> X) {
+    robot.check_batch(data, Q, P);
+    const auto nf = static_cast<std::size_t>(robot.num_frames());
+    check(X.size() == nf * static_cast<std::size_t>(Q.cols()), "sphere_centers: X must hold frames x configurations = ",
+          nf, " x ", Q.cols(), " poses, got ", X.size());
+    const Index n = robot.num_spheres();
+    for (Index k = 0; k < Q.cols(); ++k) {
+      auto block = P.middleCols(k * n, n);
+      robot.centers_unchecked(data, Q.col(k), block);
+      robot.frames_unchecked(data, X.subspan(static_cast<std::size_t>(k) * nf, nf));
+    }
+  }
+
+  /// Links whose poses sphere_centers computes (those carrying spheres or reported frames and their ancestors), in
   /// storage order (parents first).
   [[nodiscard]] const std::vector<int>& needed_links() const { return needed_; }
+
+  /// Poses of the reported frames from the link poses of the last centers_unchecked call.
+  void frames_unchecked(const Data& data, std::span<Pose<S>> X) const {
+    for (std::size_t f = 0; f < frame_link_.size(); ++f) {
+      const Pose<S>& X_W_l = data.kin.X_W_link[static_cast<std::size_t>(frame_link_[f])];
+      X[f].R.noalias() = X_W_l.R * frame_placement_[f].R;
+      X[f].p.noalias() = X_W_l.R * frame_placement_[f].p;
+      X[f].p += X_W_l.p;
+    }
+  }
 
   /// FK over the needed links only, then the centres of one configuration into P (3 x S).
   /// Unchecked: the batched sphere_centers() validates.
@@ -179,6 +230,19 @@ class SphereRobot {
   }
 
  private:
+  template <class DP>
+  void check_batch(const Data& data, const Eigen::Ref<const MatrixX<S>>& Q, const DP& P) const {
+    check_data(model_, data.kin, "sphere_centers");
+    check(Q.rows() == dof(), "sphere_centers: Q must have one row per joint (", dof(), "), got ", Q.rows(), " rows");
+    check_size(P.cols(), num_spheres() * Q.cols(), "sphere_centers: P (columns = spheres x configurations)");
+    if (!Q.allFinite()) check_finite(Q, "sphere_centers: Q");
+  }
+
+  std::size_t checked_frame(int f) const {
+    check(f >= 0 && f < num_frames(), "SphereRobot: frame slot ", f, " out of range [0, ", num_frames(), ")");
+    return static_cast<std::size_t>(f);
+  }
+
   std::size_t checked(Index s) const {
     check(s >= 0 && s < num_spheres(), "SphereRobot: sphere index ", s, " out of range [0, ", num_spheres(), ")");
     return static_cast<std::size_t>(s);
@@ -186,8 +250,9 @@ class SphereRobot {
 
   void compute_needed_links() {
     std::vector<char> need(static_cast<std::size_t>(model_.num_links()), 0);
-    for (int l : link_)
-      for (int k = l; k >= 0; k = model_.parent(k)) need[static_cast<std::size_t>(k)] = 1;
+    for (const auto* links : {&link_, &frame_link_})
+      for (int l : *links)
+        for (int k = l; k >= 0; k = model_.parent(k)) need[static_cast<std::size_t>(k)] = 1;
     for (int l = 0; l < model_.num_links(); ++l)
       if (need[static_cast<std::size_t>(l)]) needed_.push_back(l);
   }
@@ -219,6 +284,9 @@ class SphereRobot {
   std::vector<Vector3<S>> offsets_;
   VectorX<S> radii_, lower_, upper_, bound_;
   std::vector<int> needed_;
+  std::vector<std::string> frame_names_;
+  std::vector<int> frame_link_;
+  std::vector<Pose<S>> frame_placement_;
 };
 
 static_assert(PlanningRobot<SphereRobot<double>>);
