@@ -16,6 +16,7 @@
 #include "alloc_counter.hpp"
 #include "motiongen/collision/collision_report.hpp"
 #include "motiongen/collision/static_body.hpp"
+#include "motiongen/collision/trajectory_validation.hpp"
 #include "motiongen/collision/voxel_sdf.hpp"
 #include "motiongen/core/rng.hpp"
 #include "motiongen/kinematics/model_builder.hpp"
@@ -732,6 +733,48 @@ TEST(SphereRobot, ReportsRequestedFramePosesFromTheSamePass) {
               ::testing::HasSubstr("X must hold frames x configurations = 3 x 5 poses, got 2"));
   EXPECT_THAT(motiongen::test::error_message([&] { SphereRobot<double>(centauro(), {"no_such_frame"}); }),
               ::testing::HasSubstr("no frame named 'no_such_frame'"));
+}
+
+// ---- Checking density: one rule for the planner and the validator ----------------------------
+
+// An ExactChecker that never collides; it records how far any sphere moved between two checks.
+struct TravelRecorder {
+  Index n = 2;
+  Eigen::Matrix3Xd last;
+  double max_travel = 0;
+  int size() const { return static_cast<int>(n); }
+  void check_exact(const Eigen::Ref<const Eigen::MatrixXd>& P, bool, ExactCheck& out) {
+    if (last.cols() == P.cols()) max_travel = std::max(max_travel, (P - last).colwise().norm().maxCoeff());
+    last = P;
+    out = ExactCheck{};
+  }
+};
+static_assert(ExactChecker<TravelRecorder>);
+
+// The generic validator (Eigen only) cuts each segment exactly as checks_for_segment does, and no
+// sphere moves more than delta between two checks (the two-link arm's bound is exact).
+TEST(CheckingDensity, ValidatorAndPlannerUseOneRule) {
+  const TwoLinkRobot two;
+  auto data = two.make_data();
+  Rng rng(47);
+  MatrixX<double> Q(2, 6);
+  for (Index k = 0; k < Q.cols(); ++k) Q.col(k) = Eigen::Vector2d(rng.uniform(-3, 3), rng.uniform(-3, 3));
+  for (const double delta : {0.05, 0.2}) {
+    TravelRecorder checker;
+    const auto centres = [&](const VectorXd& q, Eigen::Matrix3Xd& P) { sphere_centers(two, data, q, P); };
+    const TrajectoryCheck r = validate_trajectory(checker, centres, Q, two.motion_bound(), delta);
+    Index expected = 1;
+    for (Index k = 0; k + 1 < Q.cols(); ++k) expected += checks_for_segment(two, Q.col(k), Q.col(k + 1), delta) - 1;
+    EXPECT_TRUE(r.valid);
+    EXPECT_EQ(r.configurations_checked, expected) << delta;
+    EXPECT_LE(checker.max_travel, delta * (1 + 1e-12)) << delta;
+    EXPECT_GT(checker.max_travel, 0.5 * delta) << delta;  // not needlessly dense
+  }
+  EXPECT_THAT(motiongen::test::error_message([&] {
+                TravelRecorder c;
+                (void)validate_trajectory(c, [](const VectorXd&, Eigen::Matrix3Xd&) {}, Q, two.motion_bound(), -1.0);
+              }),
+              ::testing::HasSubstr("validate_trajectory: delta (the largest sphere travel between checks)"));
 }
 
 TEST(StaticBody, FieldCoversTheModelsStaticShapesAndMasksFirstArmLinks) {

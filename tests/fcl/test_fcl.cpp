@@ -1,4 +1,4 @@
-// collision/fcl.hpp: the FCL bridge against closed forms and the analytic primitives, each FCL
+// collision/fcl.hpp (fcl_scene, ccd_hull, trajectory_validation): the FCL bridge against closed forms and the analytic primitives, each FCL
 // trap it works around (with the raw FCL behaviour shown where it can be), trajectory
 // validation across a thin wall, libccd on posed hulls, and bad input. Scenes are built in code.
 #include <cmath>
@@ -13,7 +13,9 @@
 #include "error_message.hpp"
 
 #include "motiongen/collision/fcl.hpp"
+#include "motiongen/collision/mesh_fill.hpp"
 #include "motiongen/collision/primitives.hpp"
+#include "motiongen/collision/voxel_sdf.hpp"
 #include "motiongen/core/rng.hpp"
 
 namespace motiongen::collision {
@@ -458,7 +460,9 @@ TEST(FclSphereSet, ResultsAreClearedBetweenQueries) {
 
 // ---- Trajectory validation ------------------------------------------------------------------
 
-// A 2-dof "robot": three spheres in a row at (q0, q1 + 0.05 i, 0.3).
+// A 2-dof "robot": three spheres in a row at (q0, q1 + 0.05 i, 0.3). Each joint moves every
+// sphere by exactly |dq_j|: its motion bound is 1 per joint.
+const VectorXd kUnitBound = VectorXd::Ones(2);
 struct PlanarRobot {
   void operator()(const VectorXd& q, Matrix3Xd& P) const {
     P.resize(3, 3);
@@ -476,7 +480,7 @@ TEST(ValidateTrajectory, CatchesAThinWallBetweenFreeWaypoints) {
   EXPECT_FALSE(check_sphere(scene, {-0.3, 0, 0.3}, 0.03).in_collision);
   EXPECT_FALSE(check_sphere(scene, {0.3, 0, 0.3}, 0.03).in_collision);
 
-  const TrajectoryCheck r = validate_trajectory(scene, PlanarRobot{}, radii, Q, 0.01);
+  const TrajectoryCheck r = validate_trajectory(scene, PlanarRobot{}, radii, Q, kUnitBound, 0.01);
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.segment, 0);
   // 60 steps of 1 cm: x = -0.03 (i = 27) is the first with |x| < 0.005 + 0.03; x = -0.04 is free.
@@ -489,21 +493,22 @@ TEST(ValidateTrajectory, CatchesAThinWallBetweenFreeWaypoints) {
   EXPECT_EQ(r.colliding_spheres, 3);
 
   // Checking the waypoints only misses it: why segments are interpolated.
-  const TrajectoryCheck coarse = validate_trajectory(scene, PlanarRobot{}, radii, Q, 1.0);
+  const TrajectoryCheck coarse = validate_trajectory(scene, PlanarRobot{}, radii, Q, kUnitBound, 1.0);
   EXPECT_TRUE(coarse.valid);
   EXPECT_EQ(coarse.configurations_checked, 2);
 
-  // Per-joint bounds: joint 1 does not move, so joint 0's 0.02 sets 30 steps.
+  // The density follows the motion bound: a joint that moves the spheres half as far per radian
+  // needs half the checks (30 for the same 1 cm of sphere travel).
   FclSphereSet set(scene, radii);
   const TrajectoryCheck per_joint =
-      validate_trajectory(set, PlanarRobot{}, Q, Eigen::Vector2d(0.02, 1e-6));
+      validate_trajectory(set, PlanarRobot{}, Q, Eigen::Vector2d(0.5, 1.0), 0.01);
   EXPECT_FALSE(per_joint.valid);
   EXPECT_DOUBLE_EQ(per_joint.t, 14.0 / 30.0);  // x = -0.02
 
   // Around the wall: valid, 1 + 50 + 60 + 50 configurations.
   MatrixXd detour(2, 4);
   detour << -0.3, -0.3, 0.3, 0.3, 0, 0.5, 0.5, 0;
-  const TrajectoryCheck around = validate_trajectory(set, PlanarRobot{}, detour, 0.01);
+  const TrajectoryCheck around = validate_trajectory(set, PlanarRobot{}, detour, kUnitBound, 0.01);
   EXPECT_TRUE(around.valid);
   EXPECT_EQ(around.segment, -1);
   EXPECT_EQ(around.q.size(), 0);
@@ -512,15 +517,80 @@ TEST(ValidateTrajectory, CatchesAThinWallBetweenFreeWaypoints) {
   // A colliding last waypoint is (N - 2, 1); a single colliding waypoint is (0, 0).
   MatrixXd into(2, 2);
   into << -0.3, 0.0, 0, 0;
-  const TrajectoryCheck end = validate_trajectory(set, PlanarRobot{}, into, 1.0);
+  const TrajectoryCheck end = validate_trajectory(set, PlanarRobot{}, into, kUnitBound, 1.0);
   EXPECT_FALSE(end.valid);
   EXPECT_EQ(end.segment, 0);
   EXPECT_EQ(end.t, 1.0);
-  const TrajectoryCheck single = validate_trajectory(set, PlanarRobot{}, into.rightCols(1), 0.1);
+  const TrajectoryCheck single = validate_trajectory(set, PlanarRobot{}, into.rightCols(1), kUnitBound, 0.1);
   EXPECT_FALSE(single.valid);
   EXPECT_EQ(single.segment, 0);
   EXPECT_EQ(single.t, 0.0);
   EXPECT_EQ(single.configurations_checked, 1);
+}
+
+// ---- One rule for each fact, shared with the fields ------------------------------------------
+
+// Two closed cubes that overlap, as one mesh object: the planner's fields (MeshSdf, the voxel
+// solid fill) and the validator (FclScene) use one containment rule, the winding number, so the
+// overlap is inside for all of them (an even-odd rule would call it outside).
+TEST(OneRule, OverlappingClosedShellsAreInsideForFieldsAndValidator) {
+  const auto a = cube_mesh(0.2);
+  kinematics::TriangleMesh<double> two;
+  two.vertices.resize(3, 16);
+  two.vertices << a.vertices, a.vertices.colwise() + Vector3d(0.25, 0.05, 0.0);
+  two.faces.resize(3, 24);
+  two.faces << a.faces, (a.faces.array() + 8).matrix();
+  ASSERT_TRUE(mesh_closedness(two).closed);
+  const FclScene scene(scene_of({mesh("pair", two, at(0, 0, 0))}));
+  const MeshContainment<double> inside(two.vertices, two.faces);
+  const MeshSdf<double> field(two, at(0, 0, 0));
+  GridSpec<double> spec;
+  spec.min_G = Vector3d(-0.4, -0.4, -0.4);
+  spec.max_G = Vector3d(0.6, 0.4, 0.4);
+  spec.resolution = 0.01;
+  OccupancyGrid<double> grid(spec);
+  add_mesh(grid, two, at(0, 0, 0), MeshFill::kSolid);
+  const VoxelSdf<double> voxels(grid);
+  struct Probe {
+    Vector3d p;
+    int winding;
+  };
+  for (const Probe& probe : {Probe{{0.12, 0.01, 0.013}, 2}, Probe{{-0.12, 0.0, 0.0}, 1},
+                             Probe{{0.38, 0.1, -0.05}, 1}, Probe{{0.12, -0.3, 0.0}, 0}}) {
+    const bool in = probe.winding != 0;
+    EXPECT_EQ(inside.winding(probe.p), probe.winding) << probe.p.transpose();
+    EXPECT_EQ(scene.mesh_contains(0, probe.p), in) << probe.p.transpose();
+    EXPECT_EQ(field.distance(probe.p) < 0, in) << probe.p.transpose();
+    EXPECT_EQ(voxels.distance(probe.p) < 0, in) << probe.p.transpose();
+    // A small sphere at the probe, wholly inside or wholly outside: the validator's verdict.
+    EXPECT_EQ(check_sphere(scene, probe.p, 0.01).in_collision, in) << probe.p.transpose();
+  }
+}
+
+// Closedness: one rule (every edge in exactly two faces of opposite orientation) for the fields
+// and the validator. A cube with one flipped face has every edge in two faces (the old even-count
+// rule of the validator accepted it) but is rejected by both, with the same description.
+TEST(OneRule, AFlippedFaceIsNotClosedForFieldsOrValidator) {
+  auto flipped = cube_mesh(0.2);
+  std::swap(flipped.faces(1, 3), flipped.faces(2, 3));
+  const MeshClosedness c = mesh_closedness(flipped);
+  ASSERT_FALSE(c.closed);
+  EXPECT_STREQ(c.problem, "orientation");
+  const std::string fcl = error_message([&] { FclScene(scene_of({mesh("lid", flipped, at(0, 0, 0))})); });
+  const std::string fill = error_message([&] { MeshSdf<double>(flipped, at(0, 0, 0), "lid"); });
+  EXPECT_THAT(fcl, HasSubstr(c.describe()));
+  EXPECT_THAT(fill, HasSubstr(c.describe()));
+  EXPECT_THAT(fcl, HasSubstr("object 'lid' (#0) (mesh) is not a closed mesh"));
+}
+
+// Object names: the validator applies check_scene's rule (non-empty, unique), with its message.
+TEST(OneRule, ObjectNamesFollowCheckScene) {
+  const Scene<double> unnamed = scene_of({box("", {0.1, 0.1, 0.1}, at(0, 0, 0))});
+  const std::string by_check = error_message([&] { check_scene(unnamed); });
+  EXPECT_THAT(by_check, HasSubstr("objects[0]: field 'name' is empty"));
+  EXPECT_EQ(error_message([&] { FclScene{unnamed}; }), by_check);
+  const Scene<double> twice = scene_of({box("a", {1, 1, 1}, at(0, 0, 0)), box("a", {1, 1, 1}, at(2, 0, 0))});
+  EXPECT_EQ(error_message([&] { FclScene{twice}; }), error_message([&] { check_scene(twice); }));
 }
 
 // ---- libccd hulls --------------------------------------------------------------------------
@@ -635,7 +705,7 @@ TEST(FclBadInput, SceneObjectsAreValidatedByName) {
       error_message([] {
         FclScene(scene_of({box("a", {1, 1, 1}, at(0, 0, 0)), box("a", {1, 1, 1}, at(2, 0, 0))}));
       }),
-      HasSubstr("object 'a' (#1): the name is also used by object #0"));
+      HasSubstr("object 'a' (objects[1]): field 'name': duplicate object name (also objects[0])"));
   Pose<double> skew = at(0, 0, 0);
   skew.R(0, 1) = 0.2;
   EXPECT_THAT(error_message([&] {
@@ -646,7 +716,7 @@ TEST(FclBadInput, SceneObjectsAreValidatedByName) {
   auto open = cube_mesh(0.2);
   open.faces.conservativeResize(3, 11);
   EXPECT_THAT(error_message([&] { FclScene(scene_of({mesh("bin", open, at(0, 0, 0))})); }),
-              HasSubstr("object 'bin' (#0) (mesh): not closed"));
+              HasSubstr("object 'bin' (#0) (mesh) is not a closed mesh: edge"));
   EXPECT_NO_THROW(FclScene(scene_of({mesh("bin", open, at(0, 0, 0), /*surface=*/true)})));
   auto broken = cube_mesh(0.2);
   broken.faces(1, 4) = 8;
@@ -665,31 +735,32 @@ TEST(FclBadInput, TrajectoryAndHullArgumentsAreNamed) {
   const VectorXd radii = VectorXd::Constant(3, 0.03);
   MatrixXd Q(2, 2);
   Q << -0.3, 0.3, 0, 0;
-  EXPECT_THAT(error_message([&] { validate_trajectory(scene, PlanarRobot{}, radii, Q, 0.0); }),
-              HasSubstr("validate_trajectory: max_step must be positive and finite, got 0"));
+  EXPECT_THAT(error_message([&] { validate_trajectory(scene, PlanarRobot{}, radii, Q, kUnitBound, 0.0); }),
+              HasSubstr("validate_trajectory: delta (the largest sphere travel between checks) must be positive and "
+                        "finite, got 0"));
   FclSphereSet set(scene, radii);
   EXPECT_THAT(error_message([&] {
-                validate_trajectory(set, PlanarRobot{}, Q, Eigen::Vector3d(0.1, 0.1, 0.1));
+                validate_trajectory(set, PlanarRobot{}, Q, Eigen::Vector3d(1, 1, 1), 0.01);
               }),
-              HasSubstr("max_step (one entry per joint, rows of Q): expected size 2, got 3"));
+              HasSubstr("validate_trajectory: motion_bound (one entry per joint)"));
   EXPECT_THAT(
-      error_message([&] { validate_trajectory(set, PlanarRobot{}, Q, Eigen::Vector2d(0.1, -1)); }),
-      HasSubstr("max_step entry 1 must be positive and finite, got -1"));
-  EXPECT_THAT(error_message([&] { validate_trajectory(set, PlanarRobot{}, MatrixXd(2, 0), 0.1); }),
+      error_message([&] { validate_trajectory(set, PlanarRobot{}, Q, Eigen::Vector2d(1, -1), 0.01); }),
+      HasSubstr("validate_trajectory: motion_bound entry 1 must be finite and >= 0, got -1"));
+  EXPECT_THAT(error_message([&] { validate_trajectory(set, PlanarRobot{}, MatrixXd(2, 0), kUnitBound, 0.1); }),
               HasSubstr("Q (dof x N waypoints) must not be empty"));
   MatrixXd bad = Q;
   bad(1, 1) = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(error_message([&] { validate_trajectory(set, PlanarRobot{}, bad, 0.1); }),
+  EXPECT_THAT(error_message([&] { validate_trajectory(set, PlanarRobot{}, bad, kUnitBound, 0.1); }),
               HasSubstr("validate_trajectory: Q: entry (1, 1) is inf"));
-  EXPECT_THAT(error_message([&] { validate_trajectory(set, PlanarRobot{}, Q, 1e-12); }),
+  EXPECT_THAT(error_message([&] { validate_trajectory(set, PlanarRobot{}, Q, kUnitBound, 1e-12); }),
               HasSubstr("needs"));
   auto two_spheres = [](const VectorXd& q, Matrix3Xd& P) { P = Matrix3Xd::Constant(3, 2, q(0)); };
-  EXPECT_THAT(error_message([&] { validate_trajectory(set, two_spheres, Q, 0.1); }),
+  EXPECT_THAT(error_message([&] { validate_trajectory(set, two_spheres, Q, kUnitBound, 0.1); }),
               HasSubstr("centres_at(q, P) output P: expected 3x3, got 3x2"));
   auto nan_spheres = [](const VectorXd&, Matrix3Xd& P) {
     P.setConstant(std::numeric_limits<double>::quiet_NaN());
   };
-  EXPECT_THAT(error_message([&] { validate_trajectory(set, nan_spheres, Q, 0.1); }),
+  EXPECT_THAT(error_message([&] { validate_trajectory(set, nan_spheres, Q, kUnitBound, 0.1); }),
               HasSubstr("centres_at(q, P) at segment 0, t = 0: P: entry (0, 0) is nan"));
 
   EXPECT_THAT(error_message([] { ConvexHull(MatrixXd::Zero(2, 4)); }),

@@ -113,7 +113,7 @@ TEST_F(SceneFile, ReadsEveryShapeAndField) {
   EXPECT_EQ(box.shape, SceneShape::kBox);
   EXPECT_EQ(box.size, Vector3d(0.2, 0.3, 0.4));
   EXPECT_EQ(box.X_W_O.p, Vector3d(0.5, 0, 0.2));
-  EXPECT_TRUE(box.X_W_O.R.isApprox(rpy_to_rotation({0.1, 0.2, 0.3}), 1e-15));
+  EXPECT_TRUE(box.X_W_O.R.isApprox(rpy_to_matrix(0.1, 0.2, 0.3), 1e-15));
   EXPECT_FALSE(box.border_cut_allowed);
   EXPECT_EQ(s.objects[1].shape, SceneShape::kSphere);
   EXPECT_EQ(s.objects[1].size, Vector3d(0.1, 0, 0));
@@ -153,16 +153,29 @@ TEST_F(SceneFile, ReadsEveryShapeAndField) {
   EXPECT_EQ(d.static_body_margin, 0.01);
 }
 
-TEST(SceneRotation, RollPitchYawFollowsUrdf) {
+// Scene files use core/so3.hpp's roll-pitch-yaw (the one rule): URDF's fixed axes, and at gimbal
+// lock the angles the file reader and writer give back reproduce the rotation.
+TEST(SceneRotation, RollPitchYawFollowsUrdfAndSurvivesGimbalLock) {
   const Vector3d rpy(0.3, -0.4, 1.1);
   const Matrix3<double> expected = Eigen::AngleAxisd(rpy(2), Vector3d::UnitZ()).toRotationMatrix() *
                                    Eigen::AngleAxisd(rpy(1), Vector3d::UnitY()).toRotationMatrix() *
                                    Eigen::AngleAxisd(rpy(0), Vector3d::UnitX()).toRotationMatrix();
-  EXPECT_TRUE(rpy_to_rotation(rpy).isApprox(expected, 1e-15));
-  EXPECT_TRUE(rotation_to_rpy(expected).isApprox(rpy, 1e-14));
-  // Gimbal lock: the angles are not unique, the rotation is.
-  const Matrix3<double> locked = rpy_to_rotation({0.2, std::numbers::pi / 2, 0.5});
-  EXPECT_TRUE(rpy_to_rotation(rotation_to_rpy(locked)).isApprox(locked, 1e-12));
+  EXPECT_TRUE(rpy_to_matrix(rpy(0), rpy(1), rpy(2)).isApprox(expected, 1e-15));
+  EXPECT_TRUE(matrix_to_rpy(expected).isApprox(rpy, 1e-14));
+  // Gimbal lock through a file: a box posed at pitch +-pi/2 is written and read back to the same
+  // rotation (the angles are not unique, the rotation is).
+  for (const double pitch : {std::numbers::pi / 2, -std::numbers::pi / 2}) {
+    Scene<double> scene;
+    scene.name = "locked";
+    SceneObject<double> box;
+    box.name = "box";
+    box.size = Vector3d::Constant(0.1);
+    box.X_W_O.R = rpy_to_matrix(0.2, pitch, 0.5);
+    scene.objects.push_back(box);
+    const Scene<double> back = parse_scene(to_json(scene), "locked.json");
+    EXPECT_LT((back.objects[0].X_W_O.R - box.X_W_O.R).norm(), 1e-12) << pitch;
+    EXPECT_EQ(matrix_to_rpy(back.objects[0].X_W_O.R)(2), 0.0);  // so3's convention: yaw 0 at lock
+  }
 }
 
 TEST_F(SceneFile, RoundTripsThroughJson) {

@@ -101,6 +101,73 @@ template <class S>
                                const Eigen::Matrix<int, 3, Eigen::Dynamic>& faces,
                                const Vector3<S>& p);
 
+/// Point containment for closed meshes, the one rule of the planner's fields and the exact
+/// validator (fcl_scene.hpp): a point is inside when the mesh's winding number around it is not
+/// zero, so overlapping closed shells contain their union (an even-odd parity rule would call
+/// their overlap outside). The winding number is counted exactly as signed crossings of the ray
+/// from the point along +z (faces whose projection turns counter-clockwise count +1, the others
+/// -1), with the point perturbed by (eps, eps^2) in (x, y) and each projected edge evaluated in
+/// one canonical vertex order, so a ray through a shared edge or vertex counts once per sheet
+/// (the same simulation of simplicity as the solid fill's rows). O(faces) with a per-face xy-box
+/// test; built once per mesh, in the frame of the points it is asked about.
+template <class S = double>
+class MeshContainment {
+ public:
+  MeshContainment(const Matrix3X<S>& vertices, const Eigen::Matrix<int, 3, Eigen::Dynamic>& faces)
+      : v_(vertices), f_(faces), xy_box_(4, faces.cols()) {
+    for (Index t = 0; t < f_.cols(); ++t) {
+      const Vector3<S> a = v_.col(f_(0, t)), b = v_.col(f_(1, t)), c = v_.col(f_(2, t));
+      xy_box_.col(t) << std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}),
+          std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()});
+      box_.extend(a);
+      box_.extend(b);
+      box_.extend(c);
+    }
+  }
+
+  /// The winding number of the mesh around p (+1 inside an outward-oriented closed mesh, 2 in
+  /// the overlap of two, 0 outside).
+  [[nodiscard]] int winding(const Vector3<S>& p) const {
+    if (!box_.contains(p)) return 0;
+    int sum = 0;
+    for (Index t = 0; t < f_.cols(); ++t) {
+      // Inclusive: a point on the box's edge may still be inside after the perturbation.
+      if (p.x() < xy_box_(0, t) || p.x() > xy_box_(1, t) || p.y() < xy_box_(2, t) || p.y() > xy_box_(3, t)) continue;
+      const int i0 = f_(0, t), i1 = f_(1, t), i2 = f_(2, t);
+      const S e0 = side(i1, i2, p), e1 = side(i2, i0, p), e2 = side(i0, i1, p);
+      const int turn = (e0 > 0 && e1 > 0 && e2 > 0) ? 1 : (e0 < 0 && e1 < 0 && e2 < 0) ? -1 : 0;
+      if (turn == 0) continue;
+      // Height of the triangle's plane above p (a vertical triangle has no interior in projection).
+      const Vector3<S> a = v_.col(i0);
+      const Vector3<S> n = (v_.col(i1) - a).cross(v_.col(i2) - a);
+      if (n.z() == 0) continue;
+      const S z = a.z() - (n.x() * (p.x() - a.x()) + n.y() * (p.y() - a.y())) / n.z();
+      if (z > p.z()) sum += turn;
+    }
+    return sum;
+  }
+  [[nodiscard]] bool contains(const Vector3<S>& p) const { return winding(p) != 0; }
+
+ private:
+  // Side of p relative to the projected edge ia -> ib; 0 only if the edge projects to a point.
+  [[nodiscard]] S side(int ia, int ib, const Vector3<S>& p) const {
+    S sign = 1;
+    if (ia > ib) {
+      std::swap(ia, ib);
+      sign = -1;
+    }
+    const S ax = v_(0, ia), ay = v_(1, ia), dx = v_(0, ib) - ax, dy = v_(1, ib) - ay;
+    S w = dx * (p.y() - ay) - dy * (p.x() - ax);
+    if (w == 0) w = dy != 0 ? -dy : dx;  // the sign of the eps term, else of the eps^2 term
+    return sign * w;
+  }
+
+  Matrix3X<S> v_;
+  Eigen::Matrix<int, 3, Eigen::Dynamic> f_;
+  Eigen::Matrix<S, 4, Eigen::Dynamic> xy_box_;  // per face: min x, max x, min y, max y
+  AlignedBox3<S> box_;
+};
+
 /// Closest point of triangle (a, b, c) to p (also for degenerate triangles).
 template <class S>
 [[nodiscard]] Vector3<S> closest_point_on_triangle(const Vector3<S>& p, const Vector3<S>& a,
@@ -108,40 +175,18 @@ template <class S>
 
 /// Exact signed distance of a closed mesh (brute force over all faces per query: for tests,
 /// references and exact checks, not for the planner's hot loop). Negative inside, by the
-/// generalized winding number; the gradient is the unit vector from the nearest surface point
+/// winding number (MeshContainment); the gradient is the unit vector from the nearest surface point
 /// (the nearest face's normal on the surface).
 template <class S = double>
-class MeshSdf {
+class MeshSdf : public FieldQueries<MeshSdf<S>, S> {
  public:
   using Scalar = S;
   static constexpr const char* kName = "MeshSdf";
 
   MeshSdf(const kinematics::TriangleMesh<S>& mesh_O, const Pose<S>& X_W_O,
           std::string_view mesh_name = "mesh")
-      : faces_(mesh_O.faces) {
-    check_closed_mesh(mesh_O, mesh_name);
-    const std::string pose_what = std::string(mesh_name) + ": pose X_W_O";
-    detail::check_pose(X_W_O, pose_what.c_str());
-    vertices_.resize(3, mesh_O.vertices.cols());
-    for (Index v = 0; v < mesh_O.vertices.cols(); ++v) {
-      vertices_.col(v) = X_W_O * mesh_O.vertices.col(v);
-      bounds_.extend(Vector3<S>(vertices_.col(v)));
-    }
-  }
-
-  [[nodiscard]] S distance(const Vector3<S>& p_W, Vector3<S>* grad_W = nullptr) const {
-    detail::check_query_point(p_W, kName);
-    return eval(p_W, grad_W);
-  }
-
-  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d) const {
-    return detail::batch_distances<S>(P_W, d, kName, [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
-  }
-
-  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
-                          Eigen::Ref<Matrix3X<S>> G_W) const {
-    return detail::batch_distances<S>(P_W, d, G_W, kName,
-                                      [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
+      : vertices_(posed_vertices(mesh_O, X_W_O, mesh_name)), faces_(mesh_O.faces), inside_(vertices_, faces_) {
+    for (Index v = 0; v < vertices_.cols(); ++v) bounds_.extend(Vector3<S>(vertices_.col(v)));
   }
 
   [[nodiscard]] AlignedBox3<S> bounds() const { return bounds_; }
@@ -162,7 +207,7 @@ class MeshSdf {
         best_f = f;
       }
     }
-    const S sign = std::abs(winding_number<S>(vertices_, faces_, p_W)) > S(0.5) ? S(-1) : S(1);
+    const S sign = inside_.contains(p_W) ? S(-1) : S(1);
     const S d = std::sqrt(best);
     if (grad_W != nullptr) {
       if (d > S(0)) {
@@ -178,8 +223,19 @@ class MeshSdf {
   }
 
  private:
+  static Matrix3X<S> posed_vertices(const kinematics::TriangleMesh<S>& mesh_O, const Pose<S>& X_W_O,
+                                    std::string_view mesh_name) {
+    check_closed_mesh(mesh_O, mesh_name);
+    const std::string pose_what = std::string(mesh_name) + ": pose X_W_O";
+    detail::check_pose(X_W_O, pose_what.c_str());
+    Matrix3X<S> V(3, mesh_O.vertices.cols());
+    for (Index v = 0; v < V.cols(); ++v) V.col(v) = X_W_O * mesh_O.vertices.col(v);
+    return V;
+  }
+
   Matrix3X<S> vertices_;  // world frame
   Eigen::Matrix<int, 3, Eigen::Dynamic> faces_;
+  MeshContainment<S> inside_;  // the one containment rule
   AlignedBox3<S> bounds_;
 };
 

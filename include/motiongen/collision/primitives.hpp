@@ -23,26 +23,11 @@ namespace motiongen::collision {
 ///   S local_distance(const Vector3<S>& q, Vector3<S>* g) const   (q, g in the shape frame)
 ///   Vector3<S> local_half_extents() const                       (AABB in the shape frame)
 template <class Derived, class S>
-class PosedPrimitive {
+class PosedPrimitive : public FieldQueries<Derived, S> {
  public:
   using Scalar = S;
 
   [[nodiscard]] const Pose<S>& pose() const { return X_W_S_; }
-
-  [[nodiscard]] S distance(const Vector3<S>& p_W, Vector3<S>* grad_W = nullptr) const {
-    detail::check_query_point(p_W, Derived::kName);
-    return eval(p_W, grad_W);
-  }
-
-  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d) const {
-    return detail::batch_distances<S>(P_W, d, Derived::kName, [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
-  }
-
-  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
-                          Eigen::Ref<Matrix3X<S>> G_W) const {
-    return detail::batch_distances<S>(P_W, d, G_W, Derived::kName,
-                                      [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
-  }
 
   [[nodiscard]] AlignedBox3<S> bounds() const {
     return detail::transformed_box<S>(X_W_S_, Vector3<S>::Zero(), self().local_half_extents());
@@ -207,7 +192,7 @@ class Capsule : public PosedPrimitive<Capsule<S>, S> {
 /// of the deepest single primitive, which can be less than the union's (the sign is exact). An
 /// empty union reads +infinity everywhere and has an empty bounds().
 template <class S = double>
-class PrimitiveUnion {
+class PrimitiveUnion : public FieldQueries<PrimitiveUnion<S>, S> {
  public:
   using Scalar = S;
   using Primitive = std::variant<Box<S>, Sphere<S>, Cylinder<S>, Capsule<S>>;
@@ -225,21 +210,6 @@ class PrimitiveUnion {
 
   [[nodiscard]] const std::vector<Primitive>& parts() const { return parts_; }
   [[nodiscard]] std::size_t size() const { return parts_.size(); }
-
-  [[nodiscard]] S distance(const Vector3<S>& p_W, Vector3<S>* grad_W = nullptr) const {
-    detail::check_query_point(p_W, kName);
-    return eval(p_W, grad_W);
-  }
-
-  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d) const {
-    return detail::batch_distances<S>(P_W, d, kName, [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
-  }
-
-  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
-                          Eigen::Ref<Matrix3X<S>> G_W) const {
-    return detail::batch_distances<S>(P_W, d, G_W, kName,
-                                      [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
-  }
 
   [[nodiscard]] AlignedBox3<S> bounds() const { return bounds_; }
 

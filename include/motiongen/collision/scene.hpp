@@ -3,11 +3,14 @@
 // two fields' safety margins (thesis ch. 4.4.1: one SDF for external objects, one for the robot's
 // static body, each with its own margin), plus the planner's reserved sections kept verbatim.
 //
-// Needs Eigen only. Reading a scene from a file is scene_file.hpp (motiongen::scene, JSON);
+// Needs Eigen only. check_scene validates a scene's own numbers and names (one rule for every
+// reader and user of scenes). Reading a scene from a file is scene_file.hpp (motiongen::scene, JSON);
 // turning it into distance fields is scene_field.hpp; into FCL objects, fcl.hpp (CMake component
 // motiongen::fcl; its types live in motiongen::collision like the rest).
 #pragma once
 
+#include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -79,5 +82,62 @@ struct Scene {
     fail("scene '", name, "'", source.empty() ? "" : " (" + source + ")", ": no object named '", object_name, "'");
   }
 };
+
+/// "scene 'name' (file)": how every scene message starts.
+template <class S>
+std::string scene_label(const Scene<S>& scene) {
+  return motiongen::detail::concat("scene '", scene.name, "'", scene.source.empty() ? "" : " (" + scene.source + ")");
+}
+
+namespace detail {
+
+template <class S>
+std::string object_label(const Scene<S>& scene, std::size_t index) {
+  return motiongen::detail::concat(scene_label(scene), ": object '", scene.objects[index].name, "' (objects[", index,
+                                   "])");
+}
+
+template <class S>
+std::string format_number(S x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+
+}  // namespace detail
+
+/// The one rule for object names, used by check_scene, the scene file reader's output and
+/// FclScene: every object has a non-empty name, unique in its scene (results and messages name
+/// objects by it).
+template <class S>
+void check_object_names(const Scene<S>& scene) {
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    check(!scene.objects[i].name.empty(), scene_label(scene), ": objects[", i, "]: field 'name' is empty");
+    for (std::size_t k = 0; k < i; ++k)
+      check(scene.objects[k].name != scene.objects[i].name, detail::object_label(scene, i),
+            ": field 'name': duplicate object name (also objects[", k, "])");
+  }
+}
+
+/// Checks the scene's own numbers (region, resolution, padding, margins) and its object names.
+template <class S>
+void check_scene(const Scene<S>& scene) {
+  const std::string label = scene_label(scene);
+  check(scene.region.min().allFinite() && scene.region.max().allFinite(), label,
+        ": field 'region': min and max must be finite");
+  for (int a = 0; a < 3; ++a)
+    check(scene.region.max()(a) > scene.region.min()(a), label,
+          ": field 'region': max must exceed min on every axis; axis ", a, " has min ",
+          detail::format_number(scene.region.min()(a)), ", max ", detail::format_number(scene.region.max()(a)));
+  check_positive(scene.resolution, label + ": field 'resolution'");
+  auto non_negative = [&](S value, const char* field) {
+    check(std::isfinite(static_cast<double>(value)) && value >= S(0), label, ": field '", field,
+          "' must be finite and >= 0, got ", detail::format_number(value));
+  };
+  non_negative(scene.padding, "padding");
+  non_negative(scene.environment_margin, "environment_margin");
+  non_negative(scene.static_body_margin, "static_body_margin");
+  check_object_names(scene);
+}
 
 }  // namespace motiongen::collision

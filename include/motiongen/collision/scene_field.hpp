@@ -102,13 +102,6 @@ class EnvironmentField {
 
 static_assert(SignedDistanceField<EnvironmentField<double>>);
 
-/// "scene 'name' (file)": how every message of this header starts.
-template <class S>
-std::string scene_label(const Scene<S>& scene) {
-  return motiongen::detail::concat("scene '", scene.name, "'",
-                                   scene.source.empty() ? "" : " (" + scene.source + ")");
-}
-
 /// The analytic primitive of a non-mesh object (an Error naming scene and object otherwise).
 template <class S>
 typename PrimitiveUnion<S>::Primitive scene_primitive(const Scene<S>& scene, std::size_t index);
@@ -116,10 +109,6 @@ typename PrimitiveUnion<S>::Primitive scene_primitive(const Scene<S>& scene, std
 /// Exact union of the scene's primitive objects, in scene order; mesh objects are left out.
 template <class S>
 PrimitiveUnion<S> scene_primitive_union(const Scene<S>& scene);
-
-/// Checks the scene's own numbers (region, resolution, padding, margins, unique object names).
-template <class S>
-void check_scene(const Scene<S>& scene);
 
 /// The occupancy of every object of `scene` over scene.region at `resolution` (default: the
 /// scene's). Fails on a border cut not allowed and on objects outside the region (see header).
@@ -136,12 +125,6 @@ EnvironmentField<S> build_environment_field(
 // ---- implementation ---------------------------------------------------------------------------
 
 namespace detail {
-
-template <class S>
-std::string object_label(const Scene<S>& scene, std::size_t index) {
-  return motiongen::detail::concat(scene_label(scene), ": object '", scene.objects[index].name,
-                                   "' (objects[", index, "])");
-}
 
 /// World AABB of an object's geometry (its primitive's bounds, or its posed vertices).
 template <class S>
@@ -163,45 +146,12 @@ std::string format_box(const AlignedBox3<S>& box) {
   return os.str();
 }
 
-template <class S>
-std::string format_number(S x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
-
 inline double milliseconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
 }
 
 }  // namespace detail
-
-template <class S>
-void check_scene(const Scene<S>& scene) {
-  const std::string label = scene_label(scene);
-  check(scene.region.min().allFinite() && scene.region.max().allFinite(), label,
-        ": field 'region': min and max must be finite");
-  for (int a = 0; a < 3; ++a)
-    check(scene.region.max()(a) > scene.region.min()(a), label,
-          ": field 'region': max must exceed min on every axis; axis ", a, " has min ",
-          detail::format_number(scene.region.min()(a)), ", max ",
-          detail::format_number(scene.region.max()(a)));
-  check_positive(scene.resolution, label + ": field 'resolution'");
-  auto non_negative = [&](S value, const char* field) {
-    check(std::isfinite(static_cast<double>(value)) && value >= S(0), label, ": field '", field,
-          "' must be finite and >= 0, got ", detail::format_number(value));
-  };
-  non_negative(scene.padding, "padding");
-  non_negative(scene.environment_margin, "environment_margin");
-  non_negative(scene.static_body_margin, "static_body_margin");
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    check(!scene.objects[i].name.empty(), label, ": objects[", i, "]: field 'name' is empty");
-    for (std::size_t k = 0; k < i; ++k)
-      check(scene.objects[k].name != scene.objects[i].name, detail::object_label(scene, i),
-            ": field 'name': duplicate object name (also objects[", k, "])");
-  }
-}
 
 template <class S>
 typename PrimitiveUnion<S>::Primitive scene_primitive(const Scene<S>& scene, std::size_t index) {

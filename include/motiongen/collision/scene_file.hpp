@@ -30,28 +30,10 @@
 
 #include "motiongen/collision/mesh_fill.hpp"
 #include "motiongen/collision/scene.hpp"
-#include "motiongen/collision/scene_field.hpp"
+#include "motiongen/core/so3.hpp"
 #include "motiongen/kinematics/mesh.hpp"
 
 namespace motiongen::collision {
-
-/// Rotation of URDF roll-pitch-yaw (fixed axes): R = Rz(yaw) Ry(pitch) Rx(roll).
-inline Matrix3<double> rpy_to_rotation(const Vector3<double>& rpy) {
-  return (Eigen::AngleAxisd(rpy(2), Vector3<double>::UnitZ()) *
-          Eigen::AngleAxisd(rpy(1), Vector3<double>::UnitY()) *
-          Eigen::AngleAxisd(rpy(0), Vector3<double>::UnitX()))
-      .toRotationMatrix();
-}
-
-/// Roll-pitch-yaw of a rotation, pitch in [-pi/2, pi/2]; at pitch = +-pi/2 roll is set to 0.
-inline Vector3<double> rotation_to_rpy(const Matrix3<double>& R) {
-  const double cos_pitch = std::hypot(R(0, 0), R(1, 0));
-  const double pitch = std::atan2(-R(2, 0), cos_pitch);
-  // "+ 0.0" turns -0 into 0, so that files do not show "-0.0".
-  if (cos_pitch < 1e-12)
-    return {0.0, pitch + 0.0, std::atan2(-R(0, 1), R(1, 1)) + 0.0};  // gimbal lock
-  return {std::atan2(R(2, 1), R(2, 2)) + 0.0, pitch + 0.0, std::atan2(R(1, 0), R(0, 0)) + 0.0};
-}
 
 /// Reads a scene from JSON text. `source_name` names the text in messages (usually its path);
 /// mesh files are resolved against `base_directory`, by default the folder of `source_name`.
@@ -325,7 +307,10 @@ class SceneReader {
     if (p.contains("xyz")) X.p = vec3(p.at("xyz"), "pose.xyz");
     if (p.contains("rpy") && p.contains("quaternion"))
       field_error("pose", "give either 'rpy' or 'quaternion', not both");
-    if (p.contains("rpy")) X.R = rpy_to_rotation(vec3(p.at("rpy"), "pose.rpy"));
+    if (p.contains("rpy")) {
+      const Vector3<double> rpy = vec3(p.at("rpy"), "pose.rpy");
+      X.R = rpy_to_matrix(rpy(0), rpy(1), rpy(2));
+    }
     if (p.contains("quaternion")) {
       const Json& q = p.at("quaternion");
       if (!q.is_array() || q.size() != 4)
@@ -502,7 +487,7 @@ inline std::string to_json(const Scene<double>& scene, const std::filesystem::pa
       }
     }
     j["pose"] = Json{{"xyz", detail::vec_json(o.X_W_O.p)},
-                     {"rpy", detail::vec_json(rotation_to_rpy(o.X_W_O.R))}};
+                     {"rpy", detail::vec_json(matrix_to_rpy(o.X_W_O.R) + Vector3<double>::Zero())}};  // + 0: no "-0.0"
     if (o.border_cut_allowed) j["border_cut_allowed"] = true;
     objects.push_back(std::move(j));
   }

@@ -114,4 +114,32 @@ AlignedBox3<S> transformed_box(const Pose<S>& X, const Vector3<S>& centre, const
 
 }  // namespace detail
 
+/// The checked entry points of a SignedDistanceField -- distance(p_W, grad_W) and both batched
+/// distances() -- from Derived's unchecked `eval(p_W, grad_W)` and its `kName` (used in messages):
+/// the one implementation for the analytic and brute-force fields (primitives, unions, meshes).
+template <class Derived, class S>
+class FieldQueries {
+ public:
+  using Scalar = S;
+
+  [[nodiscard]] S distance(const Vector3<S>& p_W, Vector3<S>* grad_W = nullptr) const {
+    detail::check_query_point(p_W, Derived::kName);
+    return self().eval(p_W, grad_W);
+  }
+
+  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d) const {
+    return detail::batch_distances<S>(P_W, d, Derived::kName,
+                                      [this](const auto& p, Vector3<S>* g) { return self().eval(p, g); });
+  }
+
+  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
+                          Eigen::Ref<Matrix3X<S>> G_W) const {
+    return detail::batch_distances<S>(P_W, d, G_W, Derived::kName,
+                                      [this](const auto& p, Vector3<S>* g) { return self().eval(p, g); });
+  }
+
+ private:
+  [[nodiscard]] const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
 }  // namespace motiongen::collision

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "motiongen/collision/checking_density.hpp"
 #include "motiongen/core/error.hpp"
 #include "motiongen/kinematics/data.hpp"
 #include "motiongen/kinematics/forward_kinematics.hpp"
@@ -72,18 +73,18 @@ S spheres_volume(const VectorX<S>& radii) {
 }
 
 /// Number of checks a straight joint-space segment q_a -> q_b needs so that no sphere centre
-/// moves more than `delta` between consecutive checks (both ends included): the segment is cut
-/// into ceil(sum_j bound_j |dq_j| / delta) pieces.
+/// moves more than `delta` between consecutive checks (both ends included): the one rule of
+/// checking_density.hpp, which the exact validator applies too.
 template <PlanningRobot R, class Da, class Db>
 Index checks_for_segment(const R& robot, const Eigen::MatrixBase<Da>& q_a, const Eigen::MatrixBase<Db>& q_b,
                          typename R::Scalar delta) {
-  using S = typename R::Scalar;
   check_size(q_a.size(), robot.dof(), "checks_for_segment: q_a");
   check_size(q_b.size(), robot.dof(), "checks_for_segment: q_b");
   check_positive(delta, "checks_for_segment: delta");
-  const S travel = robot.motion_bound().dot((q_b - q_a).cwiseAbs());
-  check(std::isfinite(travel), "checks_for_segment: the segment's travel bound is not finite (", travel, ")");
-  return std::max<Index>(1, static_cast<Index>(std::ceil(travel / delta))) + 1;
+  detail::check_motion_bound(robot.motion_bound(), robot.dof(), static_cast<double>(delta), "checks_for_segment");
+  const auto dq = (q_b - q_a).eval();
+  check(dq.allFinite(), "checks_for_segment: the segment's travel bound is not finite (q_a or q_b is not finite)");
+  return static_cast<Index>(detail::segment_pieces_unchecked(robot.motion_bound(), dq, static_cast<double>(delta))) + 1;
 }
 
 /// Sphere model of a kinematics::Model: its sphere collision elements (URDF <sphere> elements),
