@@ -9,6 +9,8 @@
 #include <numbers>
 #include <span>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -609,6 +611,34 @@ TEST(CollisionReport, BatchEqualsPerConfigurationAndScratchIsReused) {
       EXPECT_EQ(guard.count(), 0u) << "gradients " << gradients;
     }
   }
+}
+
+// K rollouts split over two threads, one scratch each, each writing its slice of one results
+// vector from its slice of Q (no copies): the same answers as one serial call.
+TEST(CollisionReport, RolloutsOnThreadsWithOneScratchEach) {
+  const CentauroWorld w;
+  const auto parts = w.parts();
+  const auto options = w.options();
+  constexpr Index K = 24, half = K / 2;
+  Rng rng(53);
+  MatrixX<double> Q(w.robot.dof(), K);
+  for (Index k = 0; k < K; ++k) Q.col(k) = random_q(w.robot, rng);
+  CollisionScratch<SphereRobot<double>> serial_scratch(w.robot, K);
+  auto serial = make_collision_results(w.robot, parts, K);
+  collision_report(w.robot, parts, options, Q, serial_scratch, serial);
+  auto threaded = make_collision_results(w.robot, parts, K);
+  std::vector<CollisionScratch<SphereRobot<double>>> scratch;
+  for (int t = 0; t < 2; ++t) scratch.emplace_back(w.robot, half);
+  const std::span<CollisionResult<double>> all(threaded);
+  std::thread first([&] { collision_report(w.robot, parts, options, Q.leftCols(half), scratch[0], all.first(half)); });
+  std::thread second([&] { collision_report(w.robot, parts, options, Q.rightCols(half), scratch[1], all.last(half)); });
+  first.join();
+  second.join();
+  for (std::size_t k = 0; k < static_cast<std::size_t>(K); ++k)
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+      ASSERT_EQ(threaded[k][p].min_clearance, serial[k][p].min_clearance) << k << " " << p;
+      ASSERT_EQ(threaded[k][p].penetration, serial[k][p].penetration) << k << " " << p;
+    }
 }
 
 // An attached field moves with its frame: on the two-link arm a ball of radius 0.1 held 0.2 m

@@ -144,6 +144,19 @@ S shell_volume(S r, S depth) {
   return kBallVolumeFactor<S> * (r * r * r - inner * inner * inner);
 }
 
+// A field's distance without the per-point finiteness check, where the field offers one
+// (VoxelSdf::distance_unchecked, FieldQueries' eval): the report validated the batch (finite
+// configurations give finite centres), so its inner loop runs unchecked.
+template <class F, class P>
+typename F::Scalar unchecked_distance(const F& field, const P& p, Vector3<typename F::Scalar>* g) {
+  if constexpr (requires { field.distance_unchecked(p, g); })
+    return field.distance_unchecked(p, g);
+  else if constexpr (requires { field.eval(p, g); })
+    return field.eval(p, g);
+  else
+    return field.distance(Vector3<typename F::Scalar>(p), g);
+}
+
 template <class F, class P>
 concept HasLowerBounds = requires(const F& f, const P& p, const Matrix3X<typename F::Scalar>& C,
                                   VectorX<typename F::Scalar>& lb) {
@@ -270,10 +283,10 @@ void field_part(const F& field, const Eigen::Ref<const Matrix3X<S>>& C, const Ve
       continue;
     }
     if (G != nullptr) {
-      account(i, field.distance(C.col(i), &g));
+      account(i, unchecked_distance(field, C.col(i), &g));
       G->col(i) = g;
     } else {
-      account(i, field.distance(C.col(i)));
+      account(i, unchecked_distance(field, C.col(i), static_cast<Vector3<S>*>(nullptr)));
     }
   }
   part.eta = part.overlap_volume / total_volume;
@@ -377,7 +390,8 @@ struct SelfCollisionPart {
   }
   void evaluate(const PartInput<S>& in, PartScratch<S>& scratch, PartReport<S>& out) const {
     auto& sr = scratch.self;
-    pairs->evaluate(in.centers, margin, sr);
+    pairs->reserve(sr);  // sizes only (first use)
+    pairs->evaluate_unchecked(in.centers, margin, sr);  // validate() checked the margin; the report, the centres
     out.margin = margin;
     out.min_clearance = sr.min_clearance;
     out.closest_sphere = sr.closest_i;

@@ -232,6 +232,12 @@ class SelfCollisionPairs {
     return n * (n - 1) / 2 - same;
   }
 
+  /// Sizes `out`'s buffers for this object (what evaluate() does on first use).
+  void reserve(SelfCollisionResult<S>& out) const {
+    if (out.penetration.size() != num_spheres()) out.penetration.resize(num_spheres());
+    if (out.group_mean.cols() != static_cast<Index>(groups_.size())) out.group_mean.resize(3, static_cast<Index>(groups_.size()));
+  }
+
   /// Self-collision of one configuration's centres P (3 x S). `margin` is added to every pair's
   /// reference distance. Allocation-free once `out` has been used with this object (its buffers are sized on first use);
   /// const and thread-safe, one result per thread.
@@ -240,6 +246,12 @@ class SelfCollisionPairs {
     check(std::isfinite(margin) && margin >= S(0), "SelfCollisionPairs::evaluate: margin must be >= 0, got ", margin);
     if (out.penetration.size() != num_spheres()) out.penetration.resize(num_spheres());
     if (out.group_mean.cols() != static_cast<Index>(groups_.size())) out.group_mean.resize(3, static_cast<Index>(groups_.size()));
+    evaluate_unchecked(P, margin, out);
+  }
+
+  /// evaluate() without its checks, for batched callers that validated P's size, the margin and
+  /// sized `out` (reserve) once: P has num_spheres() columns, margin is finite and >= 0.
+  void evaluate_unchecked(const Eigen::Ref<const Matrix3X<S>>& P, S margin, SelfCollisionResult<S>& out) const {
     auto& mean = out.group_mean;
     out.penetration.setZero();
     out.min_clearance = std::numeric_limits<S>::infinity();
