@@ -142,10 +142,9 @@ void collision_report(const R& robot, const CollisionParts<Parts...>& parts,
         "collision_report: options.padding must be finite and >= 0, got ", options.padding);
   check(!(options.activation_distance < S(0)) && !std::isnan(options.activation_distance),
         "collision_report: options.activation_distance must be >= 0, got ", options.activation_distance);
-  const PartContext<S> context{n, robot.num_frames(), options.padding, 0};
+  // Every part, once, told its position in the list (for its messages).
   [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (std::get<I>(parts.parts).validate(PartContext<S>{context.num_spheres, context.num_frames, context.padding,
-                                                      static_cast<int>(I)}),
+    (std::get<I>(parts.parts).validate(PartContext<S>{n, robot.num_frames(), options.padding, static_cast<int>(I)}),
      ...);
   }(std::index_sequence_for<Parts...>{});
   for (std::size_t k = 0; k < results.size(); ++k) {
@@ -165,6 +164,7 @@ void collision_report(const R& robot, const CollisionParts<Parts...>& parts,
   sphere_centers(robot, scratch.data, Q, centers,
                  std::span<Pose<S>>(scratch.frames.data(), nf * static_cast<std::size_t>(K)));
   const S volume = spheres_volume<S>(robot.radii());
+  // The unchecked loop: each configuration's centres and frames through every part, in order.
   for (Index k = 0; k < K; ++k) {
     const PartInput<S> input{scratch.centers.middleCols(k * n, n),
                              std::span<const Pose<S>>(scratch.frames.data() + static_cast<std::size_t>(k) * nf, nf),

@@ -68,8 +68,9 @@
 //   probe box vs the 20 boxes, with distance                            6-10 us
 //   validate_trajectory, per configuration (trivial FK)                 5-9 us (before the split;
 //     it now cuts segments by sphere travel, so the count differs)
-//   one sphere vs a closed 19 800-triangle mesh: contained (then ray parity, now the same loop summing signs) 11-40 us, crossing the
-//     surface 4.5-5.4 us, outside with distance 28-54 us
+//   one sphere vs a closed 19 800-triangle mesh: contained 11-40 us (measured with the parity
+//     test; the winding-number test is the same loop summing signs), crossing the surface
+//     4.5-5.4 us, outside with distance 28-54 us
 //
 // FCL's headers live in /usr/include, a system directory, so they raise no warnings under
 // -Wall -Wextra -Wpedantic -Werror; no pragmas needed.

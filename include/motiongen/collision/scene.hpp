@@ -5,7 +5,7 @@
 //
 // Needs Eigen only. check_scene validates a scene's own numbers and names (one rule for every
 // reader and user of scenes). Reading a scene from a file is scene_file.hpp (motiongen::scene, JSON);
-// turning it into distance fields is scene_field.hpp; into FCL objects, fcl.hpp (CMake component
+// turning it into distance fields is scene_field.hpp; into FCL objects, fcl_scene.hpp (CMake component
 // motiongen::fcl; its types live in motiongen::collision like the rest).
 #pragma once
 
