@@ -20,11 +20,11 @@
 // closed forms for sphere-primitive pairs, FCL's own GJK otherwise. Traps and their handling:
 //
 //  1. Meshes are surfaces in FCL: a sphere wholly inside a closed mesh is NOT in collision there.
-//     Every mesh not marked `surface` must be closed by the rule the fields use (mesh_fill.hpp:
+//     Every mesh not marked `surface` must be closed by the rule the fields use (mesh_solid.hpp:
 //     every edge in exactly two faces of opposite orientation; checked at construction) and, when
 //     FCL reports no contact for a pair whose boxes overlap, the sphere centre (a probe's origin)
 //     is tested for containment by the fields' rule too: a non-zero winding number
-//     (MeshContainment, mesh_fill.hpp), so overlapping shells are inside for both (O(faces)). A
+//     (MeshContainment, mesh_solid.hpp), so overlapping shells are inside for both (O(faces)). A
 //     shape that does not cross the surface and has one point inside is wholly inside.
 //     Primitives are solids in FCL; no such issue.
 //  2. Box-box and convex distance with FCL's default GST_LIBCCD is wrong for parallel faces
@@ -101,7 +101,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
-#include "motiongen/collision/mesh_fill.hpp"
+#include "motiongen/collision/mesh_solid.hpp"
 #include "motiongen/collision/scene.hpp"
 #include "motiongen/collision/sdf.hpp"
 #include "motiongen/collision/trajectory_validation.hpp"

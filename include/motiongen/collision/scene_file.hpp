@@ -28,7 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "motiongen/collision/mesh_fill.hpp"
+#include "motiongen/collision/mesh_solid.hpp"
 #include "motiongen/collision/scene.hpp"
 #include "motiongen/core/so3.hpp"
 #include "motiongen/kinematics/mesh.hpp"
