@@ -683,6 +683,56 @@ TEST(CollisionReport, AttachedFieldFollowsItsFrame) {
   EXPECT_GT(a.min_clearance(), b.min_clearance());
 }
 
+// A part written outside collision/: the floor z = height, a user's own CollisionPartFor type.
+struct FloorPart {
+  double height = 0;
+  void validate(const PartContext<double>& c) const {
+    check(std::isfinite(height), "collision_report: part ", c.index, " (floor): height must be finite");
+  }
+  void evaluate(const PartInput<double>& in, PartScratch<double>&, PartReport<double>& out) const {
+    out = PartReport<double>{};
+    out.penetration = VectorXd::Zero(in.centers.cols());
+    out.distance = VectorXd::Zero(in.centers.cols());
+    for (Index i = 0; i < in.centers.cols(); ++i) {
+      const double clearance = in.centers(2, i) - height - in.radii(i) - in.options.padding;
+      if (clearance < out.min_clearance) {
+        out.min_clearance = clearance;
+        out.closest_sphere = i;
+      }
+      out.colliding += clearance < 0;
+    }
+  }
+};
+static_assert(CollisionPartFor<FloorPart, double>);
+
+TEST(CollisionReport, AUserPartJoinsTheFold) {
+  TwoLinkScene s(2.5);
+  const SelfCollisionPairs<double> self(s.robot, s.acm, 0.0);
+  // The arm lies in z = 0: a floor at z = -0.25 is 0.05 below sphere 1 (r 0.2), 0.15 below sphere 0.
+  const auto parts = collision_parts(environment_part(s.box, 0.0), FloorPart{-0.25}, self_part(self));
+  CollisionScratch<TwoLinkRobot> scratch(s.robot);
+  CollisionResult<double> r(parts.size(), 2);
+  collision_report(s.robot, parts, CollisionOptions<double>{}, Eigen::Vector2d(0, 0), scratch, r);
+  EXPECT_NEAR(r[1].min_clearance, 0.05, 1e-12);
+  EXPECT_EQ(r[1].closest_sphere, 1);
+  EXPECT_FALSE(r.in_collision());
+  EXPECT_NEAR(r[0].min_clearance, 0.8, 1e-12);  // the others are unchanged by it
+  const auto raised = collision_parts(environment_part(s.box, 0.0), FloorPart{-0.05}, self_part(self));
+  collision_report(s.robot, raised, CollisionOptions<double>{}, Eigen::Vector2d(0, 0), scratch, r);
+  EXPECT_EQ(r[1].colliding, 2);
+  EXPECT_TRUE(r.in_collision());
+  EXPECT_THAT(motiongen::test::error_message([&] {
+                collision_report(s.robot, collision_parts(FloorPart{std::nan("")}), CollisionOptions<double>{},
+                                 Eigen::Vector2d(0, 0), scratch, r);
+              }),
+              ::testing::HasSubstr("collision_report: part 0 (floor): height must be finite"));
+  EXPECT_THAT(motiongen::test::error_message([&] {
+                collision_report(s.robot, collision_parts(FloorPart{0.0}), CollisionOptions<double>{},
+                                 Eigen::Vector2d(0, 0), scratch, r);
+              }),
+              ::testing::HasSubstr("results[0] was made for 3 parts, the call has 1"));
+}
+
 TEST(CollisionReport, BadInputNamesWhatIsWrong) {
   const CentauroWorld w;
   const auto parts = w.parts();
