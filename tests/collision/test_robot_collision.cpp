@@ -849,6 +849,10 @@ TEST(CheckingDensity, ValidatorAndPlannerUseOneRule) {
     EXPECT_EQ(r.configurations_checked, expected) << delta;
     EXPECT_LE(checker.max_travel, delta * (1 + 1e-12)) << delta;
     EXPECT_GT(checker.max_travel, 0.5 * delta) << delta;  // not needlessly dense
+    // The robot form takes the robot's own bound and centres: the same checks.
+    TravelRecorder again;
+    EXPECT_EQ(validate_trajectory(again, two, Q, delta).configurations_checked, expected);
+    EXPECT_EQ(again.max_travel, checker.max_travel);
   }
   EXPECT_THAT(motiongen::test::error_message([&] {
                 TravelRecorder c;

@@ -119,4 +119,20 @@ TrajectoryCheck validate_trajectory(C& checker, CentresAt&& centres_at, const Ei
   return out;
 }
 
+/// The same for a PlanningRobot (sphere_robot.hpp; found by the calls it makes, so this header
+/// needs no kinematics): its sphere_centers and its motion_bound, the bound the planner's
+/// checks_for_segment uses, so both sides check with one density.
+template <ExactChecker C, class R>
+  requires requires(const R& robot) {
+    robot.motion_bound();
+    robot.make_data();
+  }
+TrajectoryCheck validate_trajectory(C& checker, const R& robot, const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                                    double delta) {
+  auto data = robot.make_data();
+  return validate_trajectory(
+      checker, [&](const Eigen::VectorXd& q, Eigen::Matrix3Xd& P) { sphere_centers(robot, data, q, P); }, Q,
+      robot.motion_bound(), delta);
+}
+
 }  // namespace motiongen::collision
