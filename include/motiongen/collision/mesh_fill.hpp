@@ -1,4 +1,4 @@
-// Triangle meshes as obstacles of voxel fields: a closedness check, conservative rasterization
+// Triangle meshes as obstacles of voxel fields: conservative rasterization
 // into an OccupancyGrid (as a surface or as a solid) and an exact, brute-force signed distance
 // for tests and exact checks. Issue 5 ("Distance fields", meshes); thesis ch. 4.4.1 (the
 // environment SDF at 1 cm); collision-notes.md sec. 2.3 (thin obstacles must not vanish).
@@ -18,8 +18,8 @@
 // by two triangles counts for exactly one of them. A row whose crossings do not sum to zero
 // (round-off on near-degenerate input) falls back to the generalized winding number per voxel.
 // Cost: O(triangles x touched voxels + covered rows + voxels). Filling a solid needs a closed
-// mesh: every undirected edge shared by exactly two faces that traverse it in opposite
-// directions (the first bad edge is reported).
+// mesh (mesh_solid.hpp: every undirected edge shared by exactly two faces that traverse it in
+// opposite directions; the first bad edge is reported).
 #pragma once
 
 #include <algorithm>
@@ -32,6 +32,7 @@
 #include <utility>
 #include <vector>
 
+#include "motiongen/collision/mesh_solid.hpp"
 #include "motiongen/collision/voxel_grid.hpp"
 #include "motiongen/kinematics/mesh.hpp"
 
@@ -42,50 +43,12 @@ enum class MeshFill {
   kSurface,  // any triangle set: only the voxels the triangles touch
 };
 
-/// Result of the closedness check. When `closed` is false, the first bad edge (the one whose
-/// lowest-numbered face is lowest) is described by its vertices, faces and `problem`.
-struct MeshClosedness {
-  bool closed = true;
-  Index edges = 0;                   // undirected edges
-  int vertex_a = -1, vertex_b = -1;  // the bad edge, vertex_a < vertex_b
-  int face = -1;                     // the bad edge's lowest face
-  int other_face = -1;               // "orientation": the face that traverses it the same way
-  int uses = 0;                      // faces that use the edge
-  const char* problem = "";          // "boundary", "non-manifold" or "orientation"
-
-  [[nodiscard]] std::string describe() const {
-    if (closed) return "closed";
-    const std::string edge =
-        motiongen::detail::concat("edge (", vertex_a, ", ", vertex_b, ") of face ", face);
-    if (std::string_view(problem) == "boundary")
-      return edge + " is used by 1 face only (the mesh has a hole)";
-    if (std::string_view(problem) == "non-manifold")
-      return motiongen::detail::concat(edge, " is used by ", uses, " faces (non-manifold)");
-    return motiongen::detail::concat(edge, " is traversed in the same direction by face ",
-                                     other_face, " (inconsistent orientation: a face is flipped)");
-  }
-};
-
 /// What add_mesh did: the RasterStats of primitives, plus the row crossings of a solid fill and
 /// the rows that needed the winding-number fallback (0 on well-formed meshes).
 struct MeshRasterStats : RasterStats {
   Index crossings = 0;
   Index fallback_rows = 0;
 };
-
-/// Checks indices and finiteness; throws an Error naming `mesh_name` on bad input.
-template <class S>
-void check_mesh(const kinematics::TriangleMesh<S>& mesh, std::string_view mesh_name);
-
-/// Closedness: every undirected edge shared by exactly two faces with opposite orientation.
-template <class S>
-[[nodiscard]] MeshClosedness mesh_closedness(const kinematics::TriangleMesh<S>& mesh,
-                                             std::string_view mesh_name = "mesh");
-
-/// Throws an Error naming the mesh and its first bad edge unless it is closed.
-template <class S>
-void check_closed_mesh(const kinematics::TriangleMesh<S>& mesh,
-                       std::string_view mesh_name = "mesh");
 
 /// Marks the voxels of `grid` that the mesh touches (kSurface), and those inside it (kSolid, which
 /// needs a closed mesh). `mesh_O` is in the object frame O, posed in the world by `X_W_O`.
@@ -94,13 +57,6 @@ template <class S>
 MeshRasterStats add_mesh(OccupancyGrid<S>& grid, const kinematics::TriangleMesh<S>& mesh_O,
                          const Pose<S>& X_W_O, MeshFill fill, std::string_view mesh_name = "mesh");
 
-/// Generalized winding number of a point (sum of the faces' solid angles / 4 pi): +-1 inside a
-/// closed mesh (sign by orientation), 0 outside. Exact, O(faces).
-template <class S>
-[[nodiscard]] S winding_number(const Matrix3X<S>& vertices,
-                               const Eigen::Matrix<int, 3, Eigen::Dynamic>& faces,
-                               const Vector3<S>& p);
-
 /// Closest point of triangle (a, b, c) to p (also for degenerate triangles).
 template <class S>
 [[nodiscard]] Vector3<S> closest_point_on_triangle(const Vector3<S>& p, const Vector3<S>& a,
@@ -108,40 +64,18 @@ template <class S>
 
 /// Exact signed distance of a closed mesh (brute force over all faces per query: for tests,
 /// references and exact checks, not for the planner's hot loop). Negative inside, by the
-/// generalized winding number; the gradient is the unit vector from the nearest surface point
+/// winding number (MeshContainment); the gradient is the unit vector from the nearest surface point
 /// (the nearest face's normal on the surface).
 template <class S = double>
-class MeshSdf {
+class MeshSdf : public FieldQueries<MeshSdf<S>, S> {
  public:
   using Scalar = S;
   static constexpr const char* kName = "MeshSdf";
 
   MeshSdf(const kinematics::TriangleMesh<S>& mesh_O, const Pose<S>& X_W_O,
           std::string_view mesh_name = "mesh")
-      : faces_(mesh_O.faces) {
-    check_closed_mesh(mesh_O, mesh_name);
-    const std::string pose_what = std::string(mesh_name) + ": pose X_W_O";
-    detail::check_pose(X_W_O, pose_what.c_str());
-    vertices_.resize(3, mesh_O.vertices.cols());
-    for (Index v = 0; v < mesh_O.vertices.cols(); ++v) {
-      vertices_.col(v) = X_W_O * mesh_O.vertices.col(v);
-      bounds_.extend(Vector3<S>(vertices_.col(v)));
-    }
-  }
-
-  [[nodiscard]] S distance(const Vector3<S>& p_W, Vector3<S>* grad_W = nullptr) const {
-    detail::check_query_point(p_W, kName);
-    return eval(p_W, grad_W);
-  }
-
-  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d) const {
-    return detail::batch_distances<S>(P_W, d, kName, [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
-  }
-
-  SdfQueryStats distances(const Eigen::Ref<const Matrix3X<S>>& P_W, Eigen::Ref<VectorX<S>> d,
-                          Eigen::Ref<Matrix3X<S>> G_W) const {
-    return detail::batch_distances<S>(P_W, d, G_W, kName,
-                                      [this](const auto& p, Vector3<S>* g) { return eval(p, g); });
+      : vertices_(posed_vertices(mesh_O, X_W_O, mesh_name)), faces_(mesh_O.faces), inside_(vertices_, faces_) {
+    for (Index v = 0; v < vertices_.cols(); ++v) bounds_.extend(Vector3<S>(vertices_.col(v)));
   }
 
   [[nodiscard]] AlignedBox3<S> bounds() const { return bounds_; }
@@ -162,7 +96,7 @@ class MeshSdf {
         best_f = f;
       }
     }
-    const S sign = std::abs(winding_number<S>(vertices_, faces_, p_W)) > S(0.5) ? S(-1) : S(1);
+    const S sign = inside_.contains(p_W) ? S(-1) : S(1);
     const S d = std::sqrt(best);
     if (grad_W != nullptr) {
       if (d > S(0)) {
@@ -178,8 +112,19 @@ class MeshSdf {
   }
 
  private:
+  static Matrix3X<S> posed_vertices(const kinematics::TriangleMesh<S>& mesh_O, const Pose<S>& X_W_O,
+                                    std::string_view mesh_name) {
+    check_closed_mesh(mesh_O, mesh_name);
+    const std::string pose_what = std::string(mesh_name) + ": pose X_W_O";
+    detail::check_pose(X_W_O, pose_what.c_str());
+    Matrix3X<S> V(3, mesh_O.vertices.cols());
+    for (Index v = 0; v < V.cols(); ++v) V.col(v) = X_W_O * mesh_O.vertices.col(v);
+    return V;
+  }
+
   Matrix3X<S> vertices_;  // world frame
   Eigen::Matrix<int, 3, Eigen::Dynamic> faces_;
+  MeshContainment<S> inside_;  // the one containment rule
   AlignedBox3<S> bounds_;
 };
 
@@ -405,74 +350,6 @@ void fill_interior(OccupancyGrid<S>& grid, const Matrix3X<S>& U,
 }  // namespace detail
 
 template <class S>
-void check_mesh(const kinematics::TriangleMesh<S>& mesh, std::string_view mesh_name) {
-  check(mesh.faces.cols() > 0 && mesh.vertices.cols() >= 3, mesh_name, ": the mesh is empty (",
-        mesh.vertices.cols(), " vertices, ", mesh.faces.cols(), " faces)");
-  check_finite(mesh.vertices, mesh_name, ": vertices");
-  const Index nv = mesh.vertices.cols();
-  for (Index f = 0; f < mesh.faces.cols(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int v = mesh.faces(c, f);
-      check(v >= 0 && v < nv, mesh_name, ": face ", f, " refers to vertex ", v,
-            ", but the mesh has ", nv, " vertices");
-      check(v != mesh.faces((c + 1) % 3, f), mesh_name, ": face ", f, " uses vertex ", v,
-            " twice (degenerate face)");
-    }
-}
-
-template <class S>
-MeshClosedness mesh_closedness(const kinematics::TriangleMesh<S>& mesh,
-                               std::string_view mesh_name) {
-  check_mesh(mesh, mesh_name);
-  struct HalfEdge {
-    int lo, hi, face;
-    bool forward;  // the face traverses lo -> hi
-  };
-  std::vector<HalfEdge> half_edges;
-  half_edges.reserve(3 * static_cast<std::size_t>(mesh.faces.cols()));
-  for (Index f = 0; f < mesh.faces.cols(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int a = mesh.faces(c, f), b = mesh.faces((c + 1) % 3, f);
-      half_edges.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f), a < b});
-    }
-  std::sort(half_edges.begin(), half_edges.end(), [](const HalfEdge& l, const HalfEdge& r) {
-    return l.lo != r.lo ? l.lo < r.lo : l.hi != r.hi ? l.hi < r.hi : l.face < r.face;
-  });
-  MeshClosedness result;
-  for (std::size_t first = 0; first < half_edges.size();) {
-    std::size_t last = first;
-    while (last < half_edges.size() && half_edges[last].lo == half_edges[first].lo &&
-           half_edges[last].hi == half_edges[first].hi)
-      ++last;
-    ++result.edges;
-    const int uses = static_cast<int>(last - first);
-    const HalfEdge& e = half_edges[first];  // the group's lowest face
-    const char* problem = uses == 1 ? "boundary" : uses > 2 ? "non-manifold" : "";
-    if (uses == 2 && half_edges[first + 1].forward == e.forward) problem = "orientation";
-    if (*problem != '\0' && (result.closed || e.face < result.face)) {
-      result.closed = false;
-      result.vertex_a = e.lo;
-      result.vertex_b = e.hi;
-      result.face = e.face;
-      result.other_face = uses == 2 ? half_edges[first + 1].face : -1;
-      result.uses = uses;
-      result.problem = problem;
-    }
-    first = last;
-  }
-  return result;
-}
-
-template <class S>
-void check_closed_mesh(const kinematics::TriangleMesh<S>& mesh, std::string_view mesh_name) {
-  const MeshClosedness c = mesh_closedness(mesh, mesh_name);
-  check(c.closed, mesh_name, " is not a closed mesh: ", c.describe(),
-        "; a solid needs every edge shared by exactly two faces of opposite orientation (fill it "
-        "as a surface "
-        "instead, or close it)");
-}
-
-template <class S>
 MeshRasterStats add_mesh(OccupancyGrid<S>& grid, const kinematics::TriangleMesh<S>& mesh_O,
                          const Pose<S>& X_W_O, MeshFill fill, std::string_view mesh_name) {
   check_mesh(mesh_O, mesh_name);
@@ -490,22 +367,6 @@ MeshRasterStats add_mesh(OccupancyGrid<S>& grid, const kinematics::TriangleMesh<
   detail::mark_surface(grid, U, mesh_O.faces, stats);
   if (fill == MeshFill::kSolid) detail::fill_interior(grid, U, mesh_O.faces, stats);
   return stats;
-}
-
-template <class S>
-S winding_number(const Matrix3X<S>& vertices, const Eigen::Matrix<int, 3, Eigen::Dynamic>& faces,
-                 const Vector3<S>& p) {
-  // Van Oosterom & Strackee (1983): tan(omega / 2) of the solid angle a triangle subtends at p.
-  S sum = 0;
-  for (Index f = 0; f < faces.cols(); ++f) {
-    const Vector3<S> a = vertices.col(faces(0, f)) - p, b = vertices.col(faces(1, f)) - p,
-                     c = vertices.col(faces(2, f)) - p;
-    const S la = a.norm(), lb = b.norm(), lc = c.norm();
-    const S num = a.dot(b.cross(c));
-    const S den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
-    sum += S(2) * std::atan2(num, den);
-  }
-  return sum / (S(4) * std::numbers::pi_v<S>);
 }
 
 template <class S>
