@@ -11,7 +11,9 @@ function(motiongen_add_example NAME)
   # The module folder (its own helpers) and examples/ (common/) are on the include path.
   target_include_directories(${NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
   target_link_libraries(${NAME} PRIVATE motiongen motiongen_project_options nlohmann_json::nlohmann_json ${ARG_LIBS})
-  target_compile_definitions(${NAME} PRIVATE MOTIONGEN_MODELS_DIR="${MOTIONGEN_EXAMPLE_MODELS_DIR}")
+  # MOTIONGEN_EXAMPLES_DIR: where common/plot.hpp finds the examples' matplotlib scripts.
+  target_compile_definitions(${NAME} PRIVATE MOTIONGEN_MODELS_DIR="${MOTIONGEN_EXAMPLE_MODELS_DIR}"
+                                             MOTIONGEN_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   if(MOTIONGEN_BUILD_TESTS)
     add_test(NAME ${NAME}.smoke
              COMMAND ${NAME} --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/${NAME} ${ARG_SMOKE_ARGS})

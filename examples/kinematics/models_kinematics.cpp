@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli.hpp"
+#include "common/plot.hpp"
 #include "common/robots.hpp"
-#include "common/svg.hpp"
 #include "common/timing.hpp"
 #include "motiongen/core/rng.hpp"
 #include "motiongen/kinematics/dynamics.hpp"
@@ -199,8 +199,9 @@ int main(int argc, char** argv) {
               << "Robot models written from published facts (examples/models/*/README.md); simulated, no hardware.\n\n";
 
     std::vector<RobotResult> results;
-    examples::SvgPlot plot("Reachable tip positions of random in-limit configurations, top view", "x (m)", "y (m)");
-    plot.set_equal_aspect(true);
+    // Tip positions of the first 3000 accuracy samples per arm, for plot_models_kinematics.py.
+    std::ofstream points_csv(opt.out / "workspace_points.csv");
+    points_csv << "robot,arm,x,y,z\n";
     bool gates_ok = true;
     for (const auto& spec : examples::example_robots(MOTIONGEN_MODELS_DIR)) {
       const Model<double> model = examples::load_robot(spec);
@@ -231,7 +232,6 @@ int main(int argc, char** argv) {
         const int tip = chain.tip_frame, mount = model.frame_index(arm.mount);
         Eigen::MatrixXd J(6, chain.size());
         Data<double> d2(model);
-        std::vector<double> xs, ys;
         double max_p = 0, max_R = 0, max_J = 0, sum_m = 0;
         for (int k = 0; k < n_accuracy; ++k) {
           const Eigen::VectorXd q = random_configuration(model, rng);
@@ -245,10 +245,8 @@ int main(int argc, char** argv) {
           chain_jacobian(model, data, chain, J);
           const double w = manipulability(J);
           sum_m += w;
-          if (k < 3000) {
-            xs.push_back(X.p.x());
-            ys.push_back(X.p.y());
-          }
+          if (k < 3000)
+            points_csv << spec.name << "," << arm.name << "," << X.p.x() << "," << X.p.y() << "," << X.p.z() << "\n";
           if (k < n_accuracy / 10 + 1) {  // finite differences cost 2·dof FK calls each
             const double h = 1e-6;
             for (int c = 0; c < chain.size(); ++c) {
@@ -273,7 +271,6 @@ int main(int argc, char** argv) {
         ar.jacobian_error = max_J;
         gates_ok = gates_ok && max_J < kMaxJacobianError;
         ar.mean_manipulability = sum_m / n_accuracy;
-        plot.scatter(xs, ys, spec.name + " " + arm.name, arm.name == "left" ? "#3b6fb6" : "#d9822b");
 
         ar.jacobian_ns = examples::median_ns_per_call([&](int) { chain_jacobian(model, data, chain, J); }, timing_batch,
                                                       timing_repeats);
@@ -393,7 +390,7 @@ int main(int argc, char** argv) {
       std::ofstream f(opt.out / "summary.json");
       f << summary.dump(2) << "\n";
     }
-    plot.write(opt.out / "workspace_top_view.svg");
+    points_csv.close();
 
     // Self-check: summary.json parses back with a finite figure for every model and arm.
     std::ifstream back(opt.out / "summary.json");
@@ -405,7 +402,8 @@ int main(int argc, char** argv) {
       for (const auto& a : r.arms) well_formed = well_formed && parsed[r.name]["arms"][a.arm]["jacobian_fd_max_error"].is_number();
     }
     std::cout << "\nWrote " << (opt.out / "summary.json").string() << ", accuracy.csv, timing.csv, dynamics.csv, ik.csv, joints_*.csv, "
-              << "workspace_top_view.svg\n";
+              << "workspace_points.csv\n";
+    const bool figures_ok = examples::run_plot_script("kinematics/plot_models_kinematics.py", opt.out);
     if (!well_formed) {
       std::cerr << "models_kinematics: summary.json is not well formed\n";
       return 1;
@@ -416,7 +414,7 @@ int main(int argc, char** argv) {
                 << ", ABA(RNEA) < 1e-8, CRBA vs RNEA < 1e-12)\n";
       return 1;
     }
-    return 0;
+    return figures_ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "models_kinematics: " << e.what() << "\n";
     return 1;
