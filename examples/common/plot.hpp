@@ -33,14 +33,17 @@ inline int run_shell(const std::string& command) {
   return (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
 }
 
-/// The first Python that imports matplotlib: $MOTIONGEN_PYTHON if set, then python3, then
-/// /usr/bin/python3 (the Debian interpreter, when python3 on PATH is another one).
+/// Where to look for a Python with matplotlib: python3, then /usr/bin/python3 (the Debian
+/// interpreter, when python3 on PATH is another one); $MOTIONGEN_PYTHON, if set, is the only
+/// candidate (MOTIONGEN_PYTHON=none skips the figures).
+inline std::vector<std::string> python_candidates() {
+  if (const char* env = std::getenv("MOTIONGEN_PYTHON"); env != nullptr && *env != '\0') return {env};
+  return {"python3", "/usr/bin/python3"};
+}
+
+/// The first candidate that imports matplotlib.
 inline std::optional<std::string> find_matplotlib_python() {
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("MOTIONGEN_PYTHON"); env != nullptr && *env != '\0') candidates.emplace_back(env);
-  candidates.emplace_back("python3");
-  candidates.emplace_back("/usr/bin/python3");
-  for (const auto& python : candidates)
+  for (const auto& python : python_candidates())
     if (run_shell(shell_quote(python) + " -c 'import matplotlib' >/dev/null 2>&1") == 0) return python;
   return std::nullopt;
 }
@@ -53,8 +56,9 @@ inline bool run_plot_script(const std::filesystem::path& script, const std::file
   const fs::path path = script.is_absolute() ? script : fs::path(MOTIONGEN_EXAMPLES_DIR) / script;
   const auto python = find_matplotlib_python();
   if (!python) {
-    std::cout << "Figures skipped: no Python with matplotlib (tried $MOTIONGEN_PYTHON, python3, /usr/bin/python3; "
-                 "Debian: apt-get install python3-matplotlib); the CSV files hold the data\n";
+    std::cout << "Figures skipped: no Python with matplotlib (tried";
+    for (const auto& candidate : python_candidates()) std::cout << " " << candidate;
+    std::cout << "; Debian: apt-get install python3-matplotlib, or set MOTIONGEN_PYTHON); the CSV files hold the data\n";
     return true;
   }
   std::cout << std::flush;
@@ -69,9 +73,9 @@ inline bool run_plot_script(const std::filesystem::path& script, const std::file
     if (e.path().extension() == ".png" && e.last_write_time(ec) >= since) written.push_back(e.path().filename().string());
   std::sort(written.begin(), written.end());
   if (status != 0 || written.empty()) {
-    std::cerr << "FIGURES FAILED: " << *python << " " << path.string() << " " << out_dir.string() << " "
+    std::cerr << "Figures FAILED: '" << *python << " " << path.string() << " " << out_dir.string() << "' "
               << (status != 0 ? "exited with status " + std::to_string(status) : std::string("wrote no PNG file"))
-              << "\n";
+              << " (a broken plot script; the CSV files are written)\n";
     return false;
   }
   char took[32];

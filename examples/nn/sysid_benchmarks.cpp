@@ -27,7 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli.hpp"
-#include "common/svg.hpp"
+#include "common/plot.hpp"
 #include "motiongen/nn/loss.hpp"
 #include "motiongen/nn/models.hpp"
 #include "motiongen/nn/network.hpp"
@@ -141,27 +141,14 @@ bool all_stable(const Net& net) {
   return ok;
 }
 
-// Writes the test record and the model's simulation as CSV, and as an SVG plot beside it
-// (at most ~4000 points per line, evenly subsampled).
-void write_series(const fs::path& p, const MatrixX<S>& y, const MatrixX<S>& yhat) {
+// Writes the test record and the model's simulation as CSV (sample, time in s with sample time
+// `ts`, measured and simulated output), for plot_sysid_benchmarks.py.
+void write_series(const fs::path& p, const MatrixX<S>& y, const MatrixX<S>& yhat, double ts) {
   std::ofstream f(p);
-  f << "k,y,y_hat\n";
+  f << "k,t_s,y,y_hat\n";
   f.precision(10);
-  for (Index k = 0; k < y.cols(); ++k) f << k << "," << y(0, k) << "," << yhat(0, k) << "\n";
-  const Index stride = std::max<Index>(1, y.cols() / 4000);
-  std::vector<double> k, a, b;
-  for (Index i = 0; i < y.cols(); i += stride) {
-    k.push_back(static_cast<double>(i));
-    a.push_back(static_cast<double>(y(0, i)));
-    b.push_back(static_cast<double>(yhat(0, i)));
-  }
-  examples::SvgPlot plot(p.stem().string() + ": measured output and simulated model output (test record)", "sample",
-                         "output");
-  plot.line(k, a, "measured", "#333333");
-  plot.line(k, b, "model", "#d9822b");
-  fs::path svg = p;
-  svg.replace_extension(".svg");
-  plot.write(svg);
+  for (Index k = 0; k < y.cols(); ++k)
+    f << k << "," << static_cast<double>(k) * ts << "," << y(0, k) << "," << yhat(0, k) << "\n";
 }
 
 double g_lti_init = 0.01;  // --lti-init (dynoNet: 0.01)
@@ -174,7 +161,7 @@ Sequential<Linear<S>, Tanh<S>, Linear<S>> f_nn(Index in, Index hidden, Index out
 
 template <class Model>
 Result fit_emps(Model model, const MatrixX<S>& u, const MatrixX<S>& y, const MatrixX<S>& ut, const MatrixX<S>& yt,
-                const examples::Options& opt, long iters) {
+                double ts, const examples::Options& opt, long iters) {
   Network net(std::move(model));
   Rng rng(opt.seed);
   net.init(rng);
@@ -194,7 +181,7 @@ Result fit_emps(Model model, const MatrixX<S>& u, const MatrixX<S>& y, const Mat
   r.published = "96.8 % (dynoNet; possibly the training record)";
   r.published_rmse = "2.64 mm (dynoNet)";
   r.stable = all_stable(net);
-  write_series(opt.out / "emps_test.csv", yt, yh);
+  write_series(opt.out / "emps_test.csv", yt, yh, ts);
   return r;
 }
 
@@ -209,10 +196,10 @@ Result run_emps(const fs::path& dir, const examples::Options& opt, long iters) {
   if (g_emps_model == "repo")
     return fit_emps(Sequential(Standardize<S>(1), g(1, 10, 3, 2, 1), f_nn(10, 20, 5), g(5, 1, 3, 2),
                                Lti<S>::integrator(1, ts)),
-                    u, y, ut, yt, opt, iters);
+                    u, y, ut, yt, ts, opt, iters);
   check(g_emps_model == "paper", "--emps-model must be 'paper' or 'repo', got '", g_emps_model, "'");
   return fit_emps(Sequential(Standardize<S>(1), g(1, 20, 4, 3, 1), f_nn(20, 20, 1), Lti<S>::integrator(1, ts)), u, y,
-                  ut, yt, opt, iters);
+                  ut, yt, ts, opt, iters);
 }
 
 Result run_bouc_wen(const fs::path& dir, const examples::Options& opt, long iters) {
@@ -248,7 +235,7 @@ Result run_bouc_wen(const fs::path& dir, const examples::Options& opt, long iter
   r.published = "93.2 % (dynoNet)";
   r.published_rmse = "4.52e-5 m (dynoNet); PNLSS 1.87e-5, NFIR 16.3e-5";
   r.stable = all_stable(net);
-  write_series(opt.out / "bouc_wen_test.csv", yt, yh);
+  write_series(opt.out / "bouc_wen_test.csv", yt, yh, 1.0 / 750.0);  // the benchmark's 750 Hz
   return r;
 }
 
@@ -280,7 +267,7 @@ Result run_tanks(const fs::path& dir, const examples::Options& opt, long iters) 
   r.published = "- (no dynoNet result)";
   r.published_rmse = "0.34 V NL-SS; 0.18 V grey-box; 0.75 V BLA";
   r.stable = all_stable(net);
-  write_series(opt.out / "cascaded_tanks_test.csv", yt, yh);
+  write_series(opt.out / "cascaded_tanks_test.csv", yt, yh, 4.0);  // Ts = 4 s (dataBenchmark.csv)
   return r;
 }
 
@@ -353,17 +340,7 @@ int main(int argc, char** argv) {
     const std::string stem = r.name.substr(0, r.name.find(' '));
     std::ofstream h(opt.out / (stem + "_loss.csv"));
     h << "iteration,loss\n";
-    std::vector<double> it, loss;
-    for (std::size_t k = 0; k < r.loss_history.size(); ++k) {
-      h << k << "," << r.loss_history[k] << "\n";
-      if (r.loss_history[k] > 0) {
-        it.push_back(static_cast<double>(k));
-        loss.push_back(std::log10(r.loss_history[k]));
-      }
-    }
-    examples::SvgPlot plot(r.name + ": training loss", "iteration", "log10(normalized MSE)");
-    plot.line(it, loss, "training loss", "#3b6fb6");
-    plot.write(opt.out / (stem + "_loss.svg"));
+    for (std::size_t k = 0; k < r.loss_history.size(); ++k) h << k << "," << r.loss_history[k] << "\n";
   }
   {
     std::ofstream f(opt.out / "summary.json");
@@ -379,5 +356,7 @@ int main(int argc, char** argv) {
       ok = ok && std::isfinite(fi) && std::isfinite(ff) && ff > fi && d.value("iterations", 0L) > 0;
     }
   std::printf("\nsummary: %s (%s)\n", (opt.out / "summary.json").string().c_str(), ok ? "ok" : "CHECK FAILED");
-  return ok ? 0 : 1;
+  std::printf("Wrote <dataset>_test.csv (test record and simulation) and <dataset>_loss.csv (training loss)\n");
+  const bool figures_ok = examples::run_plot_script("nn/plot_sysid_benchmarks.py", opt.out);
+  return ok && figures_ok ? 0 : 1;
 }
