@@ -2,8 +2,9 @@
 // them, checked against FCL's exact answer. Thesis ch. 4.4.1 and 4.5.1 (1 cm voxels, 1 cm
 // padding, the environment and the static body as separate fields).
 //
-// Writes to --out: slice_z.svg and slice_y.svg (the environment field through the left hand, with
-// the robot's spheres cut by the same plane), report.csv (the collision report per sampled
+// Writes to --out: slice_z.csv and slice_y.csv (the environment field through the left hand, with
+// the robot's spheres cut by the same plane in slice_*_spheres.csv; PNGs by plot_scene_sdf.py when
+// matplotlib is installed), report.csv (the collision report per sampled
 // configuration, field and FCL side by side) and summary.json (build and query timings, the
 // field-vs-exact agreement). Everything runs on the simulated model; no robot is involved.
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/cli.hpp"
+#include "common/plot.hpp"
 #include "common/timing.hpp"
 #include "motiongen/collision/collision.hpp"
 #include "motiongen/collision/fcl.hpp"
@@ -37,56 +39,34 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Colour of a signed distance: obstacles dark red, free space from yellow (close) to blue (far).
-std::string colour(double d, double range) {
-  if (d < 0) return "#7a0010";
-  const double t = std::clamp(d / range, 0.0, 1.0);
-  const int r = static_cast<int>(250 * (1 - t) + 30 * t), g = static_cast<int>(220 * (1 - t) + 80 * t),
-            b = static_cast<int>(60 * (1 - t) + 200 * t);
-  std::ostringstream o;
-  o << "#" << std::hex << std::setfill('0') << std::setw(2) << r << std::setw(2) << g << std::setw(2) << b;
-  return o.str();
-}
-
-// A heat map of the field on one axis-aligned plane (axis `normal` = `offset`), sampled every
-// `step` metres over the field's region, with the spheres the plane cuts drawn as circles.
+// The field on one axis-aligned plane (axis `normal` = `offset`), sampled every `step` metres over
+// the field's region, as CSV (x,y,z,distance in m), and the spheres the plane cuts beside it
+// (<stem>_spheres.csv: sphere,x,y,z,radius,cut_radius in m), for plot_scene_sdf.py.
 void write_slice(const std::filesystem::path& path, const VoxelSdf<double>& field, int normal, double offset,
-                 double step, const Matrix3X<double>& centres, const VectorXd& radii, const std::string& title) {
+                 double step, const Matrix3X<double>& centres, const VectorXd& radii) {
   const int ax = 0, ay = normal == 2 ? 1 : 2;  // z-slice: x-y; y-slice: x-z
   const auto box = field.bounds();
-  const double x0 = box.min()(ax), x1 = box.max()(ax), y0 = box.min()(ay), y1 = box.max()(ay);
-  const double px = 400.0 / std::max(x1 - x0, y1 - y0);  // pixels per metre
-  const int W = static_cast<int>((x1 - x0) * px) + 80, H = static_cast<int>((y1 - y0) * px) + 80;
   std::ofstream o(path);
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' font-size='11'>\n";
-  o << "<rect width='100%' height='100%' fill='white'/>\n";
-  o << "<text x='40' y='20'>" << title << "</text>\n";
-  auto X = [&](double v) { return 40 + (v - x0) * px; };
-  auto Y = [&](double v) { return H - 40 - (v - y0) * px; };
-  for (double u = x0 + step / 2; u < x1; u += step)
-    for (double v = y0 + step / 2; v < y1; v += step) {
+  o << "x,y,z,distance\n";
+  for (double u = box.min()(ax) + step / 2; u < box.max()(ax); u += step)
+    for (double v = box.min()(ay) + step / 2; v < box.max()(ay); v += step) {
       Vector3d p;
       p(ax) = u;
       p(ay) = v;
       p(normal) = offset;
-      const double d = field.distance(p);
-      o << "<rect x='" << X(u - step / 2) << "' y='" << Y(v + step / 2) << "' width='" << step * px + 0.5
-        << "' height='" << step * px + 0.5 << "' fill='" << colour(d, 0.3) << "'/>\n";
+      o << p.x() << "," << p.y() << "," << p.z() << "," << field.distance(p) << "\n";
     }
+  std::filesystem::path spheres_path = path;
+  spheres_path.replace_extension();
+  spheres_path += "_spheres.csv";
+  std::ofstream c(spheres_path);
+  c << "sphere,x,y,z,radius,cut_radius\n";
   for (Index s = 0; s < centres.cols(); ++s) {
     const double dz = centres(normal, s) - offset;
     if (std::abs(dz) >= radii(s)) continue;
-    const double r = std::sqrt(radii(s) * radii(s) - dz * dz);
-    o << "<circle cx='" << X(centres(ax, s)) << "' cy='" << Y(centres(ay, s)) << "' r='" << r * px
-      << "' fill='none' stroke='black' stroke-width='1'/>\n";
+    c << s << "," << centres(0, s) << "," << centres(1, s) << "," << centres(2, s) << "," << radii(s) << ","
+      << std::sqrt(radii(s) * radii(s) - dz * dz) << "\n";
   }
-  const char* names = "xyz";
-  o << "<text x='" << W / 2 << "' y='" << H - 10 << "' text-anchor='middle'>" << names[ax] << " (m), "
-    << x0 << " .. " << x1 << "</text>\n";
-  o << "<text x='12' y='" << H / 2 << "' transform='rotate(-90 12 " << H / 2 << ")' text-anchor='middle'>"
-    << names[ay] << " (m), " << y0 << " .. " << y1 << "</text>\n";
-  o << "<text x='40' y='34'>dark red: obstacles; yellow to blue: 0 to 0.3 m; circles: spheres in the plane</text>\n"
-    << "</svg>\n";
 }
 
 }  // namespace
@@ -218,10 +198,8 @@ int main(int argc, char** argv) {
     const Index hand = robot.sphere_index("left_hand_s0");
     const Vector3d c = home_centres.col(hand);
     const double step = opt.pick(0.01, 0.02, 0.04);
-    write_slice(opt.out / "slice_z.svg", env.sdf(), 2, c.z(), step, home_centres, robot.radii(),
-                "scene '" + scene.name + "': environment field at z = " + std::to_string(c.z()) + " m (left hand)");
-    write_slice(opt.out / "slice_y.svg", env.sdf(), 1, c.y(), step, home_centres, robot.radii(),
-                "scene '" + scene.name + "': environment field at y = " + std::to_string(c.y()) + " m (left hand)");
+    write_slice(opt.out / "slice_z.csv", env.sdf(), 2, c.z(), step, home_centres, robot.radii());
+    write_slice(opt.out / "slice_y.csv", env.sdf(), 1, c.y(), step, home_centres, robot.radii());
 
     json summary;
     summary["scene"] = {{"name", scene.name}, {"file", scene.source}, {"objects", scene.objects.size()},
@@ -249,12 +227,14 @@ int main(int argc, char** argv) {
     const json check = json::parse(back);
     const bool ok = check["agreement"]["missed_by_field"] == 0 && std::isfinite(t_report) && fcl_collisions > 0 &&
                     fcl_collisions < static_cast<int>(nc);
-    std::cout << "\nWrote " << (opt.out / "summary.json").string() << ", report.csv, slice_z.svg, slice_y.svg\n";
+    std::cout << "\nWrote " << (opt.out / "summary.json").string()
+              << ", report.csv, slice_z.csv, slice_y.csv (+ _spheres.csv)\n";
+    const bool figures_ok = examples::run_plot_script("collision/plot_scene_sdf.py", opt.out);
     if (!ok) {
       std::cerr << "scene_sdf: check failed (a collision missed by the field, or no or only collisions sampled)\n";
       return 1;
     }
-    return 0;
+    return figures_ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "scene_sdf: " << e.what() << "\n";
     return 1;
