@@ -5,7 +5,10 @@ usage: plot_models_kinematics.py OUT_DIR
 
 workspace.png: reachable tip positions (workspace_points.csv: robot,arm,x,y,z; the first 3000
 random in-limit configurations per arm), one column of panels per robot, top view (x-y) above
-and side view (x-z) below, one colour per arm. Run by the example when matplotlib is installed.
+and side view (x-z) below, one colour per arm.
+timing.png: median time per call of each arm (timing.csv: FK, chain Jacobian, FK + Jacobian;
+dynamics.csv: RNEA, ABA, CRBA), one colour per quantity. Run by the example when matplotlib is
+installed.
 """
 import csv
 import sys
@@ -71,11 +74,53 @@ def workspace(out):
     plt.close(fig)
 
 
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def timing(out):
+    """Grouped horizontal bars: one group per arm, one bar (and colour) per quantity."""
+    panels = [
+        (read_rows(out / "timing.csv"), "Kinematics",
+         [("fk_all_links_us", "FK, all links and frames"), ("chain_jacobian_us", "chain Jacobian after FK"),
+          ("fk_plus_chain_jacobian_us", "FK + chain Jacobian")]),
+        (read_rows(out / "dynamics.csv"), "Dynamics of each arm as its own model",
+         [("rnea_us", "RNEA (inverse dynamics)"), ("aba_us", "ABA (forward dynamics)"),
+          ("crba_us", "CRBA (mass matrix)")]),
+    ]
+    colours = plt.get_cmap("tab10").colors
+    n_arms = max(len(rows) for rows, _, _ in panels)
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 2.0 + 0.75 * n_arms), sharey=True)
+    for p, (ax, (rows, title, columns)) in enumerate(zip(axes, panels)):
+        labels = [f"{r['robot']} {r['arm']}" for r in rows]
+        height = 0.8 / len(columns)
+        for i, (key, name) in enumerate(columns):
+            ys = [k + (i - (len(columns) - 1) / 2) * height for k in range(len(rows))]
+            values = [float(r[key]) for r in rows]
+            bars = ax.barh(ys, values, height=height * 0.95, color=colours[3 * p + i], label=name)
+            ax.bar_label(bars, fmt="%.2g", fontsize=7, padding=2)
+        ax.set_yticks(range(len(rows)), labels)
+        if p == 0:  # the panels share y: invert once, first arm on top
+            ax.invert_yaxis()
+        ax.set_xlabel("median time per call (µs)")
+        ax.set_title(title, fontsize=11)
+        ax.margins(x=0.15)
+        ax.grid(True, axis="x", color="0.88", linewidth=0.6)
+        ax.set_axisbelow(True)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8.5, frameon=False)
+    fig.suptitle("Time per call on this machine (shared and noisy; median of batches)", fontsize=12)
+    fig.tight_layout()
+    fig.savefig(out / "timing.png", dpi=DPI)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         raise SystemExit(__doc__)
     out = Path(sys.argv[1])
     workspace(out)
+    timing(out)
 
 
 if __name__ == "__main__":
