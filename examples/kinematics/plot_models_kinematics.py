@@ -51,7 +51,7 @@ def workspace(out):
             colour = colours[series % len(colours)]
             series += 1
             # Few points (smoke runs): larger and more opaque, so each arm's colour reads.
-            size, alpha = (7, 0.7) if len(xs) < 1000 else (2, 0.3)
+            size, alpha = (7, 0.7) if len(xs) < 1000 else (4, 0.5)
             top.scatter(xs, ys, s=size, color=colour, alpha=alpha, linewidths=0, rasterized=True)
             side.scatter(xs, zs, s=size, color=colour, alpha=alpha, linewidths=0, rasterized=True)
             name = "arm" if arm == "arm" else f"{arm} arm"
