@@ -57,11 +57,14 @@ def slice_figure(out, normal, scene):
     ax.imshow(np.ma.masked_where(~(field < 0.0), np.ones_like(field)), origin="lower", extent=extent,
               cmap=ListedColormap([OBSTACLE]), vmin=0.0, vmax=1.0, interpolation="nearest")
     bar = fig.colorbar(image, ax=ax, shrink=0.9)
-    bar.set_label("distance to the nearest obstacle (m)")
+    label = "distance to the nearest obstacle (m)"
     levels = [level for level in (0.1, 0.2, 0.4, 0.8) if level < hi]
     if levels and us.size > 1 and vs.size > 1:
-        lines = ax.contour(us, vs, field, levels=levels, colors=LEVELS, linewidths=0.7, alpha=0.8)
-        ax.clabel(lines, fmt="%.1f m", fontsize=8)
+        # Iso-distance lines, labelled on the colour bar (labels in the plot would cover spheres).
+        lines = ax.contour(us, vs, field, levels=levels, colors=LEVELS, linewidths=0.8, alpha=0.9)
+        bar.add_lines(lines)
+        label += "; white lines: " + ", ".join(f"{level:g}" for level in levels) + " m"
+    bar.set_label(label)
     spheres = read_csv(out / f"slice_{normal}_spheres.csv")
     for cu, cv, r in zip(spheres[ax_u], spheres[ax_v], spheres["cut_radius"]):
         ax.add_patch(Circle((cu, cv), r, fill=False, edgecolor=SPHERES, linewidth=1.4))
