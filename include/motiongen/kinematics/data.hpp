@@ -43,7 +43,12 @@ struct Data {
         tau_work(VectorX<S>::Zero(model.nq())),
         qd_work(VectorX<S>::Zero(model.nq())),
         qdd_work(VectorX<S>::Zero(model.nq())),
-        llt(model.nq()) {}
+        llt(model.nq()) {
+    // A sized but never computed LLT leaves its status enum uninitialized, so copying or moving a
+    // fresh Data (a std::vector<Data> growing, say) would read it (UBSan: invalid enum load).
+    // Factor the identity once, so every copy is of initialized state.
+    llt.compute(MatrixX<S>::Identity(model.nq(), model.nq()));
+  }
 
   int nq;                               // the model's nq, to catch a Data built for another model
   std::vector<Pose<S>> X_W_link;        // per link

@@ -126,7 +126,12 @@ struct IkWorkspace {
         rho(VectorX<S>::Zero(model.nq())),
         q(VectorX<S>::Zero(model.nq())),
         lower(model.lower_limits()),
-        upper(model.upper_limits()) {}
+        upper(model.upper_limits()) {
+    // The decompositions' status fields are uninitialized until a first compute(); run one so
+    // that copying or moving a fresh workspace reads initialized state (see Data).
+    eig.compute(Matrix6<S>::Identity());
+    llt.compute(Matrix6<S>::Identity());
+  }
 
   Matrix6X<S> J;  // weighted chain Jacobian in its first chain.size() columns
   MatrixX<S> V;   // right singular vectors (chain.size() x 6)
