@@ -57,20 +57,27 @@ void check_wrenches(const Model<S>& model, const std::type_identity_t<LinkWrench
           "' is not finite");
 }
 
-// Copies q, qd, qdd into data's buffers and checks them: sizes before the copy, finiteness of
-// what was copied (an expression argument is evaluated once).
-template <class S, class DQ, class DQD, class DQDD>
-void check_state(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DQD>& qd,
-                 const Eigen::MatrixBase<DQDD>& qdd, const char* where) {
+// Copies q and qd into data.q and data.qd_work and checks them: sizes before the copy, finiteness
+// of what was copied (an expression argument is evaluated once).
+template <class S, class DQ, class DQD>
+void check_q_qd(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DQD>& qd,
+                const char* where) {
   check_data(model, data, where);
   check_size(q.size(), model.nq(), where, ": q");
   check_size(qd.size(), model.nq(), where, ": qd");
-  check_size(qdd.size(), model.nq(), where, ": qdd");
   data.q = q;
   data.qd_work = qd;
-  data.qdd_work = qdd;
   check_finite(data.q, where, ": q");
   check_finite(data.qd_work, where, ": qd");
+}
+
+// check_q_qd, and qdd into data.qdd_work likewise.
+template <class S, class DQ, class DQD, class DQDD>
+void check_state(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DQD>& qd,
+                 const Eigen::MatrixBase<DQDD>& qdd, const char* where) {
+  check_size(qdd.size(), model.nq(), where, ": qdd");
+  check_q_qd(model, data, q, qd, where);
+  data.qdd_work = qdd;
   check_finite(data.qdd_work, where, ": qdd");
 }
 
@@ -365,13 +372,7 @@ void nonlinear_effects(const Model<S>& model, Data<S>& data, const Eigen::Matrix
                        const std::type_identity_t<LinkWrenches<S>>* f_ext = nullptr) {
   check_size(tau.size(), model.nq(), "nonlinear_effects: tau");
   detail::check_wrenches(model, f_ext, "nonlinear_effects");
-  check_data(model, data, "nonlinear_effects");
-  check_size(q.size(), model.nq(), "nonlinear_effects: q");
-  check_size(qd.size(), model.nq(), "nonlinear_effects: qd");
-  data.q = q;
-  data.qd_work = qd;
-  check_finite(data.q, "nonlinear_effects: q");
-  check_finite(data.qd_work, "nonlinear_effects: qd");
+  detail::check_q_qd(model, data, q, qd, "nonlinear_effects");
   data.qdd_work.setZero();
   detail::rnea_core(model, data, tau, f_ext, true, true, model.gravity());
 }
@@ -426,17 +427,11 @@ void aba(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, c
          const std::type_identity_t<LinkWrenches<S>>* f_ext = nullptr, const DynamicsOptions& options = {}) {
   check(!model.has_mimic_joints(), "aba: model '", model.name(),
         "' has mimic joints, which the articulated-body recursion cannot couple; use forward_dynamics()");
-  check_data(model, data, "aba");
-  check_size(q.size(), model.nq(), "aba: q");
-  check_size(qd.size(), model.nq(), "aba: qd");
   check_size(tau.size(), model.nq(), "aba: tau");
   check_size(qdd.size(), model.nq(), "aba: qdd");
   detail::check_wrenches(model, f_ext, "aba");
-  data.q = q;
-  data.qd_work = qd;
+  detail::check_q_qd(model, data, q, qd, "aba");
   data.tau_work = tau;
-  check_finite(data.q, "aba: q");
-  check_finite(data.qd_work, "aba: qd");
   check_finite(data.tau_work, "aba: tau");
   detail::aba_core(model, data, qdd, f_ext, options.armature);
 }
@@ -470,13 +465,7 @@ void forward_dynamics(const Model<S>& model, Data<S>& data, const Eigen::MatrixB
   check_size(qdd.size(), model.nq(), "forward_dynamics: qdd");
   check_finite(tau, "forward_dynamics: tau");
   detail::check_wrenches(model, f_ext, "forward_dynamics");
-  check_data(model, data, "forward_dynamics");
-  check_size(q.size(), model.nq(), "forward_dynamics: q");
-  check_size(qd.size(), model.nq(), "forward_dynamics: qd");
-  data.q = q;
-  data.qd_work = qd;
-  check_finite(data.q, "forward_dynamics: q");
-  check_finite(data.qd_work, "forward_dynamics: qd");
+  detail::check_q_qd(model, data, q, qd, "forward_dynamics");
   data.qdd_work.setZero();
   detail::rnea_core(model, data, qdd, f_ext, true, options.armature, model.gravity());  // h into qdd, as scratch
   data.qdd_work = tau - qdd;                                                           // τ − h
@@ -492,13 +481,7 @@ void forward_dynamics(const Model<S>& model, Data<S>& data, const Eigen::MatrixB
 template <class S, class DQ, class DQD>
 S kinetic_energy(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DQ>& q, const Eigen::MatrixBase<DQD>& qd,
                  const DynamicsOptions& options = {}) {
-  check_data(model, data, "kinetic_energy");
-  check_size(q.size(), model.nq(), "kinetic_energy: q");
-  check_size(qd.size(), model.nq(), "kinetic_energy: qd");
-  data.q = q;
-  data.qd_work = qd;
-  check_finite(data.q, "kinetic_energy: q");
-  check_finite(data.qd_work, "kinetic_energy: qd");
+  detail::check_q_qd(model, data, q, qd, "kinetic_energy");
   data.qdd_work.setZero();
   detail::rnea_forward_pass(model, data, Vector3<S>::Zero());
   S T = S(0);
