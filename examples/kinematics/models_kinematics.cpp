@@ -126,7 +126,7 @@ struct RobotResult {
 
 // TRAC-IK protocol on one arm: targets = FK of uniform in-limit configurations, seed midway between
 // the limits, 1e-5 per component, a 5 ms budget, solve_ik's default method (Levenberg-Marquardt;
-// the paper's SDLS is IkMethod::kSdls, compared in benchmarks/bench_kinematics_ik_protocol) with
+// the paper's SDLS is IkMethod::kSdls, compared in benchmarks/kinematics/bench_kinematics_ik_protocol) with
 // seeded restarts; success re-checked by FK and the limits.
 IkRow measure_ik(const Model<double>& model, const Chain& chain, const std::string& arm, int n, std::uint64_t seed) {
   Data<double> data(model), check(model);
@@ -347,14 +347,14 @@ int main(int argc, char** argv) {
              << r.ik.mean_ms << "," << r.ik.median_ms << "," << r.ik.mean_iterations << "\n";
     }
     std::cout << "\nPublished on this protocol (TRAC-IK README v1.5.1, other model files): Baxter TRAC-IK 99.83 % in "
-                 "0.37 ms (KDL 61.43 %), UR5 99.17 % in 0.37 ms (KDL 16.52 %). benchmarks/bench_kinematics_ik_protocol "
+                 "0.37 ms (KDL 61.43 %), UR5 99.17 % in 0.37 ms (KDL 16.52 %). benchmarks/kinematics/bench_kinematics_ik_protocol "
                  "runs KDL's solvers on the same targets.\n";
     std::cout << "\nRNEA agreement with KDL's ChainIdSolver_RNE (an independent implementation) is checked in "
-                 "tests/kinematics (RneaVsKdl) and reported by benchmarks/bench_kinematics (counter max_abs_diff_Nm); "
+                 "tests/kinematics (RneaVsKdl) and reported by benchmarks/kinematics/bench_kinematics (counter max_abs_diff_Nm); "
                  "examples do not link KDL.\n";
     std::cout << "\nFor scale (not measured here): KDL takes about 0.8–1.8 µs (FK) and 2.2–4.4 µs (Jacobian) on these "
                  "arms on this kind of machine; Pinocchio reports 0.86 µs and 1.0 µs on a 6-DoF UR5 (Apple M2). "
-                 "benchmarks/bench_kinematics runs KDL beside motiongen in one process.\n";
+                 "benchmarks/kinematics/bench_kinematics runs KDL beside motiongen in one process.\n";
 
     // ---- summary.json --------------------------------------------------------------------
     json summary;
