@@ -2,7 +2,9 @@
 // test per kind of malformed problem (each asserting that the message names the file and the
 // field path), and the shipped Centauro problem checked against the Centauro model.
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <numbers>
 #include <string>
 
@@ -549,6 +551,23 @@ TEST(ShippedProblems, ShelfEasyNeutralBottomLoadsAndMatchesCentauro) {
   EXPECT_EQ(back.robot.urdf, p.robot.urdf);
   EXPECT_EQ(back.start.q, p.start.q);
   EXPECT_EQ(back.goal.q, p.goal.q);
+}
+
+TEST(ShippedProblems, TheFormatDocumentsExampleReads) {
+  // The example in problem_format.md is a real problem (paths as from examples/planning/problems).
+  const fs::path doc =
+      kModelsDir / ".." / ".." / "include" / "motiongen" / "planning" / "problem_format.md";
+  std::ifstream in(doc);
+  ASSERT_TRUE(in) << doc;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t begin = text.find("```json\n");
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = text.find("```", begin + 8);
+  const std::string example = text.substr(begin + 8, end - begin - 8);
+  const PlanningProblem p = parse_problem(example, "problem_format.md", kProblemsDir);
+  EXPECT_TRUE(p.goal.from_tip_poses);
+  EXPECT_EQ(p.planner.threads, 2);
+  EXPECT_NO_THROW(check_problem_against_model(p, centauro()));
 }
 
 }  // namespace
