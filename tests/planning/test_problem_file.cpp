@@ -157,7 +157,7 @@ TEST(ProblemFile, ReadsEveryField) {
   EXPECT_EQ(s.threads, 2);
   EXPECT_EQ(s.note, "thesis settings");
   const CostSpec& c = p.costs;
-  EXPECT_EQ(c.obstacle, ObstacleCost::kMinimumDistance);
+  EXPECT_EQ(c.obstacle, ObstacleSeverity::kMinimumDistance);
   EXPECT_EQ(c.obstacle_weight, 0.9);
   EXPECT_EQ(c.limits_weight, 0.5);
   EXPECT_EQ(c.orientation_weight, 0.25);
@@ -180,7 +180,7 @@ TEST(ProblemFile, DefaultsWithoutPlannerSection) {
   EXPECT_EQ(p.planner.keyframes, d.keyframes);
   EXPECT_EQ(p.planner.rollouts, d.rollouts);
   EXPECT_EQ(p.planner.initial, InitialTrajectory::kJointLine);
-  EXPECT_EQ(p.costs.obstacle, ObstacleCost::kOverlapVolume);
+  EXPECT_EQ(p.costs.obstacle, ObstacleSeverity::kOverlapVolume);
   EXPECT_EQ(p.costs.infeasible_cost, dc.infeasible_cost);
   EXPECT_TRUE(p.costs.orientation.empty());
 }
@@ -369,7 +369,7 @@ TEST(ProblemFileErrors, OutOfRangeNumbers) {
     std::string field, detail;
   };
   const std::vector<Case> cases = {
-      {[](Json& d) { d["planner"]["keyframes"] = 2; }, "planner.keyframes", "[3, 100000], got 2"},
+      {[](Json& d) { d["planner"]["keyframes"] = 0; }, "planner.keyframes", "[1, 100000], got 0"},
       {[](Json& d) { d["planner"]["rollouts"] = 0; }, "planner.rollouts", "got 0"},
       {[](Json& d) { d["planner"]["reuse_best"] = 9; }, "planner.reuse_best", "[0, 8], got 9"},
       {[](Json& d) { d["planner"]["max_iterations"] = -1; }, "planner.max_iterations", "got -1"},
@@ -524,7 +524,7 @@ TEST(ShippedProblems, ShelfEasyNeutralBottomLoadsAndMatchesCentauro) {
   EXPECT_EQ(p.robot.joints.size(), 14u);
   EXPECT_EQ(p.robot.tip_frames, (std::vector<std::string>{"left_hand_tcp", "right_hand_tcp"}));
   EXPECT_EQ(p.robot.locked, (std::vector<std::pair<std::string, double>>{{"torso_yaw", 0.0}}));
-  EXPECT_EQ(p.costs.obstacle, ObstacleCost::kOverlapVolume);
+  EXPECT_EQ(p.costs.obstacle, ObstacleSeverity::kOverlapVolume);
   // The scene part is the shipped shelf_easy scene.
   const collision::Scene<double> shelf =
       collision::load_scene(kModelsDir / ".." / "scenes" / "shelf_easy.json");

@@ -22,6 +22,7 @@
 #include "motiongen/core/types.hpp"
 #include "motiongen/kinematics/dynamics.hpp"
 #include "motiongen/kinematics/model.hpp"
+#include "motiongen/planning/obstacle_severity.hpp"
 
 namespace motiongen::planning {
 
@@ -87,22 +88,6 @@ inline void check_weight(double weight, double infeasible, const char* what) {
 }
 struct NoWorkspace {};
 }  // namespace detail
-
-/// How the obstacle cost measures a collision's severity (the ablation of thesis ch. 4.5.2).
-enum class ObstacleSeverity {
-  kPenetrationSum,   // Σ_b d_p,b over the spheres (m): the original STOMP's ("Ours")
-  kMinimumDistance,  // the deepest penetration (m): STOMP-New's minimum distance
-  kOverlapVolume,    // η, the worst-case overlap volume over the model's (eq. 4.5–4.6): "Ours-OV"
-};
-
-inline const char* to_string(ObstacleSeverity s) {
-  switch (s) {
-    case ObstacleSeverity::kPenetrationSum: return "penetration_sum";
-    case ObstacleSeverity::kMinimumDistance: return "minimum_distance";
-    case ObstacleSeverity::kOverlapVolume: return "overlap_volume";
-  }
-  return "unknown";
-}
 
 /// C_o (eq. 4.7) over every part of the collision report (environment, static body, self, held
 /// objects). Per check: with d the part's padded clearance and d_min its margin,

@@ -27,33 +27,14 @@
 #include "motiongen/core/error.hpp"
 #include "motiongen/core/pose.hpp"
 #include "motiongen/kinematics/model.hpp"
+#include "motiongen/planning/obstacle_severity.hpp"
 
 namespace motiongen::planning {
 
-/// The obstacle cost of a transition.
-enum class ObstacleCost {
-  kPenetrationSum,   // "penetration_sum": original STOMP's sum over spheres ("Ours")
-  kMinimumDistance,  // "minimum_distance": STOMP-New's closest-obstacle term
-  kOverlapVolume,    // "overlap_volume": sphere overlap volume, thesis eq. 4.5-4.7 ("Ours-OV")
-};
-
-/// The trajectory STOMP starts from.
 enum class InitialTrajectory {
   kJointLine,      // "joint_line": linear in joint space from start to goal
   kCartesianLine,  // "cartesian_line": the tips move on straight lines (IK per keyframe)
 };
-
-inline const char* to_string(ObstacleCost c) {
-  switch (c) {
-    case ObstacleCost::kPenetrationSum:
-      return "penetration_sum";
-    case ObstacleCost::kMinimumDistance:
-      return "minimum_distance";
-    case ObstacleCost::kOverlapVolume:
-      return "overlap_volume";
-  }
-  return "unknown";
-}
 
 inline const char* to_string(InitialTrajectory t) {
   switch (t) {
@@ -99,7 +80,7 @@ struct OrientationConstraint {
 /// The cost components and their weights (each component is in [0, 1] when feasible and at
 /// least `infeasible_cost` otherwise, DESIGN.md "Cost component").
 struct CostSpec {
-  ObstacleCost obstacle = ObstacleCost::kOverlapVolume;
+  ObstacleSeverity obstacle = ObstacleSeverity::kOverlapVolume;
   // Each in [0, 1]; 0 switches the component off.
   double obstacle_weight = 1.0, limits_weight = 1.0, orientation_weight = 1.0,
          duration_weight = 1.0, torque_weight = 1.0;
@@ -110,7 +91,7 @@ struct CostSpec {
 
 /// STOMP's settings (thesis ch. 4.3; defaults as in its experiments).
 struct PlannerSpec {
-  int keyframes = 10;         // [3, 100000]: N, start and goal included (they stay fixed)
+  int keyframes = 10;         // [1, 100000]: N optimized keyframes between the fixed start and goal
   int rollouts = 10;          // [1, 100000]: noisy trajectories per iteration
   int reuse_best = 5;         // [0, rollouts]: best rollouts of the last iteration kept
   int max_iterations = 500;   // [1, 100000000]
@@ -261,7 +242,7 @@ inline void check_problem(const PlanningProblem& p) {
   detail::check_endpoint(p, p.goal, "goal");
 
   const PlannerSpec& s = p.planner;
-  detail::check_int(p, "planner.keyframes", s.keyframes, 3, 100000);
+  detail::check_int(p, "planner.keyframes", s.keyframes, 1, 100000);
   detail::check_int(p, "planner.rollouts", s.rollouts, 1, 100000);
   detail::check_int(p, "planner.reuse_best", s.reuse_best, 0, s.rollouts);
   detail::check_int(p, "planner.max_iterations", s.max_iterations, 1, 100000000);

@@ -184,11 +184,11 @@ class ProblemReader {
     if (j.contains("obstacle")) {
       const std::string v = string(j.at("obstacle"), at + ".obstacle");
       if (v == "penetration_sum")
-        c.obstacle = ObstacleCost::kPenetrationSum;
+        c.obstacle = ObstacleSeverity::kPenetrationSum;
       else if (v == "minimum_distance")
-        c.obstacle = ObstacleCost::kMinimumDistance;
+        c.obstacle = ObstacleSeverity::kMinimumDistance;
       else if (v == "overlap_volume")
-        c.obstacle = ObstacleCost::kOverlapVolume;
+        c.obstacle = ObstacleSeverity::kOverlapVolume;
       else
         error(at + ".obstacle", "unknown obstacle cost '", v,
               "' (expected penetration_sum, minimum_distance or overlap_volume)");
