@@ -13,6 +13,7 @@
 #include "motiongen/collision/scene_field.hpp"
 #include "motiongen/kinematics/urdf.hpp"
 #include "motiongen/planning/costs.hpp"
+#include "motiongen/planning/initial_trajectory.hpp"
 #include "motiongen/planning/plan.hpp"
 #include "motiongen/planning/trajectory_problem.hpp"
 
@@ -358,6 +359,28 @@ TEST(TrajectoryProblem, SameTrajectoryOnOneAndTwoThreads) {
   const StompResult b = stomp(problem, initial, VectorXd::Constant(1, 4.0), o.stomp);
   EXPECT_EQ(a.cost_history, b.cost_history);
   EXPECT_TRUE(a.Q == b.Q);
+}
+
+TEST(InitialTrajectory, CartesianLineKeepsTheTipOnTheSegment) {
+  const auto model = arm_model();
+  const auto chain = kinematics::make_chain(model, "base", "tip");
+  const VectorXd a = (VectorXd(2) << -0.6, 1.2).finished(), b = (VectorXd(2) << 0.6, 0.9).finished();
+  const CartesianLine line = cartesian_line(model, {chain}, a, b, 8, {}, /*orientation_weight*/ 0.0);
+  EXPECT_EQ(line.ik_solves, 8);
+  EXPECT_EQ(line.ik_failures, 0);
+  ASSERT_EQ(line.Q.cols(), 10);
+  EXPECT_TRUE(line.Q.col(0) == a && line.Q.col(9) == b);
+  kinematics::Data<double> data(model);
+  auto tip = [&](const VectorXd& q) {
+    kinematics::forward_kinematics(model, data, q);
+    return Vector3d(data.X_W_frame[static_cast<std::size_t>(chain.tip_frame)].p);
+  };
+  const Vector3d pa = tip(a), pb = tip(b);
+  for (Index i = 1; i <= 8; ++i) {
+    const Vector3d expected = pa + (pb - pa) * (static_cast<double>(i) / 9.0);
+    EXPECT_LT((tip(line.Q.col(i)) - expected).norm(), 1e-4) << "keyframe " << i;
+  }
+  EXPECT_THAT(error_message([&] { (void)cartesian_line(model, {}, a, b, 8); }), HasSubstr("no chains"));
 }
 
 TEST(TrajectoryProblem, BadSettingsAreNamed) {
