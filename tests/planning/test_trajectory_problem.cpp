@@ -303,21 +303,36 @@ TEST(TrajectoryProblem, CheckingDensityBoundsSphereTravel) {
   for (int i = 0; i < 12; ++i) Q.col(i) = f.start + (f.goal - f.start) * (i / 11.0);
   VectorXd costs(10), T = VectorXd::Constant(1, 5.0);
   (void)problem.evaluate(Q, T, 1, ws, costs);
-  // Every uncertified transition is cut so that no sphere moves more than check_delta.
+  // Between consecutive checks of a transition, either the clearances at both ends certify the
+  // gap (travel bound <= their sum) or no sphere moves more than check_delta.
+  Index uncertified_gaps = 0;
   for (Index t = 0; t <= 10; ++t) {
-    const Index m = ws.inter_count[static_cast<std::size_t>(t)];
-    double travel = 0;
-    for (Index j = 0; j < 2; ++j) travel += f.robot.motion_bound()(j) * std::abs(Q(j, t + 1) - Q(j, t));
-    const bool certified = ws.clearance(t) > 0 && ws.clearance(t + 1) > 0 && travel <= ws.clearance(t) + ws.clearance(t + 1);
-    if (!certified) {
-      EXPECT_LE(travel / static_cast<double>(m + 1), 0.02 + 1e-12) << "transition " << t;
+    const Eigen::Vector2d d = Q.col(t + 1) - Q.col(t);
+    const double travel = f.robot.motion_bound().cwiseProduct(d.cwiseAbs()).sum();
+    std::vector<std::pair<double, double>> checks{{0.0, ws.clearance(t)}, {1.0, ws.clearance(t + 1)}};
+    for (Index k = 0; k < ws.inter_count[static_cast<std::size_t>(t)]; ++k) {
+      const Index i = ws.order[static_cast<std::size_t>(ws.inter_begin[static_cast<std::size_t>(t)] + k)];
+      const double s = (ws.Q_inter.col(i) - Q.col(t)).dot(d) / d.squaredNorm();
+      checks.emplace_back(s, ws.inter_clearance(i));
+    }
+    std::sort(checks.begin(), checks.end());
+    for (std::size_t g = 0; g + 1 < checks.size(); ++g) {
+      const double gap = travel * (checks[g + 1].first - checks[g].first);
+      const bool certified = checks[g].second > 0 && checks[g + 1].second > 0 &&
+                             gap <= checks[g].second + checks[g + 1].second;
+      if (!certified) {
+        ++uncertified_gaps;
+        EXPECT_LE(gap, 0.02 + 1e-12) << "transition " << t << " gap " << g;
+      }
     }
   }
-  EXPECT_GT(ws.stats.intermediate_checks, 0);  // the line through the box is not certified
-  // With the arm swinging on the far side of the box, every transition is certified free.
+  EXPECT_GT(uncertified_gaps, 0);  // the line through the box needs dense checks there
+  EXPECT_GT(ws.stats.intermediate_checks, 0);
+  // With the arm swinging on the far side of the box, the keyframes' clearances certify every
+  // transition: no intermediate check.
   for (int i = 0; i < 12; ++i) Q.col(i) = Eigen::Vector2d(3.0 - 0.02 * i, 0.0);
   (void)problem.evaluate(Q, T, 1, ws, costs);
-  EXPECT_EQ(ws.stats.certified_transitions, 11);
+  EXPECT_EQ(ws.stats.certified_pieces, 11);
   EXPECT_EQ(ws.stats.intermediate_checks, 0);
 }
 

@@ -35,8 +35,9 @@ struct ComponentCost {
 };
 
 /// One transition, from keyframe column `index` of Q to column index + 1 (0 ≤ index ≤ N).
-/// Check j in [0, checks()) is a configuration along it: j = 0 and j = checks() − 1 are its ends
-/// (the keyframes), the others the intermediate configurations the checking density asked for.
+/// Check j in [0, checks()) is a configuration along it, in order: j = 0 and j = checks() − 1 are
+/// its ends (the keyframes), the others the intermediate configurations the checking density
+/// asked for (entries `order[0 .. inter)` of the workspace's intermediate arrays).
 struct TransitionContext {
   Index index = 0;
   Index transitions = 0;  // N + 1
@@ -45,29 +46,29 @@ struct TransitionContext {
   const Eigen::MatrixXd* Q = nullptr;             // dof × (N + 2) keyframes
   const Eigen::MatrixXd* velocity = nullptr;      // dof × (N + 2) at the keyframes (at rest at both ends)
   const Eigen::MatrixXd* acceleration = nullptr;  // dof × (N + 2)
-  // The intermediate checks of this transition: columns [inter_begin, inter_begin + inter) of the
-  // workspace's intermediate batch.
-  const Eigen::MatrixXd* Q_inter = nullptr;
-  Index inter_begin = 0, inter = 0;
+  const Eigen::MatrixXd* Q_inter = nullptr;       // every intermediate configuration of the candidate
+  std::span<const Index> order;                   // this transition's intermediates, by position along it
   std::span<const collision::CollisionResult<double>> key_results, inter_results;
   std::span<const Pose<double>> key_frames, inter_frames;  // F per configuration
   int num_frames = 0;
 
-  [[nodiscard]] Index checks() const { return inter + 2; }
+  [[nodiscard]] Index inter() const { return static_cast<Index>(order.size()); }
+  [[nodiscard]] Index checks() const { return inter() + 2; }
   [[nodiscard]] auto configuration(Index j) const {
-    return j == 0 ? Q->col(index) : (j == inter + 1 ? Q->col(index + 1) : Q_inter->col(inter_begin + j - 1));
+    return j == 0 ? Q->col(index)
+                  : (j == inter() + 1 ? Q->col(index + 1) : Q_inter->col(order[static_cast<std::size_t>(j - 1)]));
   }
   [[nodiscard]] const collision::CollisionResult<double>& result(Index j) const {
     if (j == 0) return key_results[static_cast<std::size_t>(index)];
-    if (j == inter + 1) return key_results[static_cast<std::size_t>(index + 1)];
-    return inter_results[static_cast<std::size_t>(inter_begin + j - 1)];
+    if (j == inter() + 1) return key_results[static_cast<std::size_t>(index + 1)];
+    return inter_results[static_cast<std::size_t>(order[static_cast<std::size_t>(j - 1)])];
   }
   /// Pose of reported frame f at check j.
   [[nodiscard]] const Pose<double>& frame(Index j, int f) const {
     const auto F = static_cast<std::size_t>(num_frames);
     if (j == 0) return key_frames[static_cast<std::size_t>(index) * F + static_cast<std::size_t>(f)];
-    if (j == inter + 1) return key_frames[static_cast<std::size_t>(index + 1) * F + static_cast<std::size_t>(f)];
-    return inter_frames[static_cast<std::size_t>(inter_begin + j - 1) * F + static_cast<std::size_t>(f)];
+    if (j == inter() + 1) return key_frames[static_cast<std::size_t>(index + 1) * F + static_cast<std::size_t>(f)];
+    return inter_frames[static_cast<std::size_t>(order[static_cast<std::size_t>(j - 1)]) * F + static_cast<std::size_t>(f)];
   }
 };
 

@@ -4,12 +4,14 @@
 //
 // Per candidate (allocation-free once the workspace has seen the largest batch):
 //   1. one batched collision report over the N + 2 keyframes (tip-frame poses from the same pass);
-//   2. the checking density per transition: when the keyframes' clearances certify the gap (the
-//      transition's sphere-travel bound Σ_j b_j |Δq_j| is at most the sum of the two clearances
-//      above the margins, halved for parts where two bodies move, such as self-collision), the
-//      ends suffice; otherwise the transition is cut by the one density rule
-//      (checking_density.hpp) so that no sphere moves more than `check_delta` between checks;
-//   3. one batched collision report over all the intermediate configurations;
+//   2.–3. the checking density per transition, by bisection: a piece of a transition is done
+//      when the clearances at its ends certify it (its sphere-travel bound, Σ_j b_j |Δq_j| times
+//      its length, is at most the sum of the two clearances above the margins, halved for parts
+//      where two bodies move, such as self-collision), or when no sphere can move more than
+//      `check_delta` along it (the one density rule, checking_density.hpp); otherwise its
+//      midpoint is checked. Each level's midpoints, over all transitions, are one batched
+//      collision report. Free space costs a few checks; near obstacles the checks are at most
+//      check_delta of sphere travel apart;
 //   4. each component of the current phase scores each transition; a transition's cost is
 //      shared out to its keyframes (half to each end; the fixed start's and goal's halves go to
 //      their neighbours).
@@ -53,7 +55,7 @@ inline constexpr double kClearanceShrink<collision::AttachedFieldPart<F>> = 2.0;
 
 /// Counts of the last evaluate() call of a workspace.
 struct EvaluationStats {
-  Index keyframe_checks = 0, intermediate_checks = 0, certified_transitions = 0;
+  Index keyframe_checks = 0, intermediate_checks = 0, certified_pieces = 0;
 };
 
 template <collision::PlanningRobot R, class Parts, CostComponent... Costs>
@@ -68,10 +70,16 @@ class TrajectoryProblem<R, collision::CollisionParts<Ps...>, Costs...> {
   struct Workspace {
     collision::CollisionScratch<R> key_scratch, inter_scratch;
     std::vector<collision::CollisionResult<double>> key_results, inter_results;
-    std::vector<Pose<double>> key_frames;
+    std::vector<Pose<double>> key_frames, inter_frames;
     Eigen::MatrixXd Q_keys, velocity, acceleration, Q_inter;
-    Eigen::VectorXd clearance, transition;
-    std::vector<Index> inter_begin, inter_count;
+    Eigen::VectorXd clearance, transition, inter_clearance, travel;
+    std::vector<Index> inter_begin, inter_count, order;
+    struct Piece {
+      Index transition;
+      double t0, t1, c0, c1;
+    };
+    std::vector<Piece> pending, next;
+    std::vector<std::pair<double, Index>> placed;  // (transition + t, intermediate index)
     std::tuple<typename Costs::Workspace...> costs;
     std::array<double, kNumCosts> component_totals{};
     EvaluationStats stats;
@@ -134,14 +142,21 @@ class TrajectoryProblem<R, collision::CollisionParts<Ps...>, Costs...> {
                      collision::make_collision_results(*robot_, parts_, 12),
                      collision::make_collision_results(*robot_, parts_, 64),
                      std::vector<Pose<double>>(),
+                     std::vector<Pose<double>>(),
                      Eigen::MatrixXd(),
                      Eigen::MatrixXd(),
                      Eigen::MatrixXd(),
                      Eigen::MatrixXd(),
                      Eigen::VectorXd(),
                      Eigen::VectorXd(),
+                     Eigen::VectorXd(),
+                     Eigen::VectorXd(),
                      std::vector<Index>(),
                      std::vector<Index>(),
+                     std::vector<Index>(),
+                     {},
+                     {},
+                     {},
                      std::apply([](const auto&... c) { return std::tuple<typename Costs::Workspace...>(c.make_workspace()...); },
                                 costs_),
                      std::array<double, kNumCosts>{},
@@ -194,39 +209,73 @@ class TrajectoryProblem<R, collision::CollisionParts<Ps...>, Costs...> {
                          ws.key_scratch.frames.begin() + static_cast<std::ptrdiff_t>(cols * F));
     ws.clearance.resize(cols);
     for (Index c = 0; c < cols; ++c) ws.clearance(c) = certified_clearance(ws.key_results[static_cast<std::size_t>(c)]);
-    // 2. density per transition.
-    ws.inter_begin.resize(static_cast<std::size_t>(n + 1));
-    ws.inter_count.resize(static_cast<std::size_t>(n + 1));
-    Index total = 0, certified = 0;
+    // 2.–3. density per transition by bisection, one batched report per level.
     const auto& bound = robot_->motion_bound();
+    ws.travel.resize(n + 1);
+    ws.pending.clear();
     for (Index t = 0; t <= n; ++t) {
       double travel = 0;
       for (Index j = 0; j < dof; ++j) travel += static_cast<double>(bound(j)) * std::abs(Q(j, t + 1) - Q(j, t));
-      Index inter;
-      if (settings_.certify_by_clearance && ws.clearance(t) > 0 && ws.clearance(t + 1) > 0 &&
-          travel <= ws.clearance(t) + ws.clearance(t + 1)) {
-        inter = 0;
-        ++certified;
-      } else {
-        inter = static_cast<Index>(std::max(1.0, std::ceil(travel / settings_.check_delta))) - 1;
+      ws.travel(t) = travel;
+      ws.pending.push_back({t, 0.0, 1.0, ws.clearance(t), ws.clearance(t + 1)});
+    }
+    ws.placed.clear();
+    Index total = 0, certified_pieces = 0;
+    while (!ws.pending.empty()) {
+      ws.next.clear();
+      const Index begin = total;
+      for (const auto& piece : ws.pending) {
+        const double travel = ws.travel(piece.transition) * (piece.t1 - piece.t0);
+        if (settings_.certify_by_clearance && piece.c0 > 0 && piece.c1 > 0 && travel <= piece.c0 + piece.c1) {
+          ++certified_pieces;
+          continue;
+        }
+        if (travel <= settings_.check_delta) continue;
+        const double tm = 0.5 * (piece.t0 + piece.t1);
+        if (ws.Q_inter.rows() != dof) ws.Q_inter.resize(dof, 256);
+        if (ws.Q_inter.cols() <= total) ws.Q_inter.conservativeResize(dof, 2 * ws.Q_inter.cols());
+        const Index t = piece.transition;
+        ws.Q_inter.col(total) = Q.col(t) + (Q.col(t + 1) - Q.col(t)) * tm;
+        ws.placed.emplace_back(static_cast<double>(t) + tm, total);
+        ws.next.push_back({t, piece.t0, tm, piece.c0, static_cast<double>(total)});  // c1: index until scored
+        ws.next.push_back({t, tm, piece.t1, static_cast<double>(total), piece.c1});  // c0: index until scored
+        ++total;
       }
-      ws.inter_begin[static_cast<std::size_t>(t)] = total;
-      ws.inter_count[static_cast<std::size_t>(t)] = inter;
-      total += inter;
+      const Index m = total - begin;
+      if (m > 0) {
+        grow(ws.inter_results, total);
+        collision::collision_report(*robot_, parts_, options_, ws.Q_inter.middleCols(begin, m), ws.inter_scratch,
+                                    std::span<collision::CollisionResult<double>>(ws.inter_results.data() + begin,
+                                                                                  static_cast<std::size_t>(m)));
+        ws.inter_frames.resize(static_cast<std::size_t>(total * F));
+        std::copy(ws.inter_scratch.frames.begin(), ws.inter_scratch.frames.begin() + static_cast<std::ptrdiff_t>(m * F),
+                  ws.inter_frames.begin() + static_cast<std::ptrdiff_t>(begin * F));
+        if (ws.inter_clearance.size() < total) ws.inter_clearance.conservativeResize(std::max<Index>(2 * total, 256));
+        for (Index k = begin; k < total; ++k)
+          ws.inter_clearance(k) = certified_clearance(ws.inter_results[static_cast<std::size_t>(k)]);
+      }
+      // The children's new end: the midpoint's clearance (each child has one end at its midpoint).
+      for (std::size_t c = 0; c < ws.next.size(); c += 2) {
+        auto& left = ws.next[c];
+        auto& right = ws.next[c + 1];
+        const auto k = static_cast<Index>(left.c1);
+        left.c1 = right.c0 = ws.inter_clearance(k);
+      }
+      std::swap(ws.pending, ws.next);
     }
-    // 3. intermediate configurations, one batch.
-    if (ws.Q_inter.rows() != dof || ws.Q_inter.cols() < total) ws.Q_inter.resize(dof, std::max<Index>(total, 64));
-    for (Index t = 0; t <= n; ++t) {
-      const Index m = ws.inter_count[static_cast<std::size_t>(t)], b = ws.inter_begin[static_cast<std::size_t>(t)];
-      for (Index s = 0; s < m; ++s)
-        ws.Q_inter.col(b + s) = Q.col(t) + (Q.col(t + 1) - Q.col(t)) * (static_cast<double>(s + 1) / static_cast<double>(m + 1));
+    // Each transition's intermediates in order along it.
+    std::sort(ws.placed.begin(), ws.placed.end());
+    ws.order.resize(static_cast<std::size_t>(total));
+    ws.inter_begin.assign(static_cast<std::size_t>(n + 1), 0);
+    ws.inter_count.assign(static_cast<std::size_t>(n + 1), 0);
+    for (std::size_t i = 0; i < ws.placed.size(); ++i) {
+      ws.order[i] = ws.placed[i].second;
+      ++ws.inter_count[static_cast<std::size_t>(std::floor(ws.placed[i].first))];
     }
-    grow(ws.inter_results, total);
-    if (total > 0)
-      collision::collision_report(*robot_, parts_, options_, ws.Q_inter.leftCols(total), ws.inter_scratch,
-                                  std::span<collision::CollisionResult<double>>(ws.inter_results.data(),
-                                                                                static_cast<std::size_t>(total)));
-    ws.stats = {cols, total, certified};
+    for (Index t = 1; t <= n; ++t)
+      ws.inter_begin[static_cast<std::size_t>(t)] =
+          ws.inter_begin[static_cast<std::size_t>(t - 1)] + ws.inter_count[static_cast<std::size_t>(t - 1)];
+    ws.stats = {cols, total, certified_pieces};
     // 4. components.
     ws.transition.resize(n + 1);
     ws.component_totals.fill(0.0);
@@ -244,13 +293,13 @@ class TrajectoryProblem<R, collision::CollisionParts<Ps...>, Costs...> {
     ctx.key_results = std::span<const collision::CollisionResult<double>>(ws.key_results.data(), static_cast<std::size_t>(cols));
     ctx.inter_results =
         std::span<const collision::CollisionResult<double>>(ws.inter_results.data(), static_cast<std::size_t>(total));
+    ctx.inter_frames = std::span<const Pose<double>>(ws.inter_frames.data(), static_cast<std::size_t>(total * F));
     ctx.key_frames = std::span<const Pose<double>>(ws.key_frames);
-    ctx.inter_frames = std::span<const Pose<double>>(ws.inter_scratch.frames.data(), static_cast<std::size_t>(total * F));
     ctx.num_frames = F;
     for (Index t = 0; t <= n; ++t) {
       ctx.index = t;
-      ctx.inter_begin = ws.inter_begin[static_cast<std::size_t>(t)];
-      ctx.inter = ws.inter_count[static_cast<std::size_t>(t)];
+      ctx.order = std::span<const Index>(ws.order.data() + ws.inter_begin[static_cast<std::size_t>(t)],
+                                         static_cast<std::size_t>(ws.inter_count[static_cast<std::size_t>(t)]));
       double sum = 0;
       [&]<std::size_t... I>(std::index_sequence<I...>) {
         (score_component<I>(ctx, phase, ws, sum, feasible), ...);
