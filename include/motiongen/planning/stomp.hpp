@@ -188,6 +188,17 @@ inline Eigen::VectorXd stomp_weighted_noise(const Eigen::MatrixXd& costs, const 
   return out;
 }
 
+/// One rollout's noise: row d of eps (dims × N) is σ_d L z with z ~ N(0, I) drawn from rng (N
+/// normals per dimension, in order). z is N-sized scratch. Allocation-free.
+inline void stomp_noise(const StompMatrices& mats, const Eigen::VectorXd& sigma, Rng& rng, Eigen::Ref<Eigen::MatrixXd> eps,
+                        Eigen::VectorXd& z) {
+  const Index N = eps.cols();
+  for (Index d = 0; d < eps.rows(); ++d) {
+    for (Index i = 0; i < N; ++i) z(i) = rng.normal();
+    eps.row(d).noalias() = sigma(d) * (mats.L.triangularView<Eigen::Lower>() * z).transpose();
+  }
+}
+
 namespace detail {
 
 struct Rollout {
@@ -368,11 +379,7 @@ StompResult stomp(const P& problem, const Eigen::MatrixXd& initial, const Eigen:
       detail::Rollout& r = roll[static_cast<std::size_t>(k)];
       Rng rng = master.split(static_cast<std::uint64_t>(it) * static_cast<std::uint64_t>(K) +
                              static_cast<std::uint64_t>(k));
-      Eigen::VectorXd& zl = z[static_cast<std::size_t>(thread)];
-      for (Index d = 0; d < D; ++d) {
-        for (Index i = 0; i < N; ++i) zl(i) = rng.normal();
-        r.eps.row(d).noalias() = sigma(d) * (mats.L.triangularView<Eigen::Lower>() * zl).transpose();
-      }
+      stomp_noise(mats, sigma, rng, r.eps, z[static_cast<std::size_t>(thread)]);
       for (Index e = 0; e < E; ++e) r.extra_eps(e) = extra_sigma(e) * rng.normal();
       r.Q.middleCols(1, N) = mean.Q.middleCols(1, N) + r.eps;
       r.Q.col(0) = start;
