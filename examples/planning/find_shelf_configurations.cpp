@@ -1,0 +1,346 @@
+// find_shelf_configurations: the start and goal configurations of the shelf experiment (thesis
+// ch. 4.5.2): Neutral (both hands in front of the body, outside the shelf; one configuration for
+// Easy and Hard), Bottom (each hand in its column's bottom cell) and Top (the top cells), on the
+// 14-DoF Centauro planning model, written to shelf_configurations.json with their clearances.
+//
+// Procedure, per configuration and arm (left hand in the y > 0 column), deterministic in --seed:
+//   1. A tool-point box and an approach cone: Neutral x 0.30-0.45 m, |y| 0.15-0.35 m, z -0.15 to
+//      0.25 m, fingers within 60 deg of +x; Bottom/Top 15-25 cm behind the shelf's front face, |y|
+//      0.14-0.30 m (cell centre 0.22), z within 6 cm of the cell centre (0.13 / 0.57 m), fingers
+//      (the hand's -z axis) within 20 deg of +x (into the cell).
+//   2. solve_ik (Levenberg-Marquardt, chain torso_2 -> *_hand_tcp) to random points of the box
+//      with the fingers tilted within 3/4 of the cone and a random roll about them, from random
+//      in-limit seeds: the arm's redundancy (elbow placement) comes out different from each seed.
+//   3. The arm's score: the smallest slack of its spheres in the collision report (environment
+//      clearance minus 5 cm, static-body clearance minus 1 cm, both with 1 cm padding) and the
+//      self-collision clearance. The best IK answers are refined by a seeded random hill climb in
+//      the arm's 7 joints that keeps the tool point in its box and cone and the joints in limits,
+//      accepting a step that does not lower the score (step size adapted to the acceptance).
+//   4. Left, right, then left again (self-collision couples the arms); Neutral is scored as the
+//      worse of its Easy and Hard scores. Each result is then measured: field clearances (the
+//      planners' report) and exact ones (FCL for the scene, analytic static body, sphere pairs).
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <numbers>
+
+#include <nlohmann/json.hpp>
+
+#include "common/cli.hpp"
+#include "motiongen/core/rng.hpp"
+#include "motiongen/kinematics/chain.hpp"
+#include "motiongen/kinematics/ik.hpp"
+#include "shelf_world.hpp"
+
+namespace {
+
+using namespace motiongen;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+using json = nlohmann::json;
+
+enum class Kind { kNeutral, kBottom, kTop };
+const char* to_string(Kind k) { return k == Kind::kNeutral ? "neutral" : k == Kind::kBottom ? "bottom" : "top"; }
+
+// Where a tool point may be: an axis-aligned box and a cone about +x for the finger direction.
+struct ToolRegion {
+  Vector3d lo, hi;
+  double max_angle;  // rad between the fingers (hand -z) and +x
+  // How far X is from the region: metres outside the box plus radians outside the cone (0 inside).
+  double violation(const Pose<double>& X) const {
+    const Vector3d fingers = -X.R.col(2);
+    const double box = (lo - X.p).cwiseMax(0.0).sum() + (X.p - hi).cwiseMax(0.0).sum();
+    return box + std::max(0.0, std::acos(std::clamp(fingers.x(), -1.0, 1.0)) - max_angle);
+  }
+};
+
+ToolRegion tool_region(Kind kind, double front_x, int side /* +1 left, -1 right */) {
+  const double deg = std::numbers::pi / 180;
+  const auto ys = [&](double a, double b) { return side > 0 ? std::pair{a, b} : std::pair{-b, -a}; };
+  ToolRegion r;
+  if (kind == Kind::kNeutral) {
+    // The shoulders are at x 0.2 m: a tool point at x 0.3-0.45 m with the fingers straight ahead
+    // would fold the wrist behind the elbow, so the fingers may tilt (down) by up to 60 deg.
+    const auto [y0, y1] = ys(0.15, 0.35);
+    r.lo = Vector3d(0.30, y0, -0.15);
+    r.hi = Vector3d(0.45, y1, 0.25);
+    r.max_angle = 60 * deg;
+  } else {
+    const double zc = kind == Kind::kBottom ? 0.13 : 0.57;  // cell centres (examples/scenes/README.md)
+    const auto [y0, y1] = ys(0.14, 0.30);
+    r.lo = Vector3d(front_x + 0.15, y0, zc - 0.06);
+    r.hi = Vector3d(front_x + 0.25, y1, zc + 0.06);
+    r.max_angle = 20 * deg;
+  }
+  return r;
+}
+
+// Fingers (hand -z) along +x, rolled by phi about it.
+Matrix3<double> fingers_forward(double phi) {
+  const Vector3d z(-1, 0, 0), x(0, std::sin(phi), std::cos(phi));
+  Matrix3<double> R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+struct Arm {
+  kinematics::Chain chain;
+  int frame;                     // the tool frame's index among the robot's reported frames
+  std::vector<std::uint8_t> sphere_on_arm;
+};
+
+// The arm's score in one world (file comment, step 3). Outside its region the tool scores below
+// -1 by how far outside it is, so a climb from an IK answer that missed the region walks into it.
+double arm_score(examples::ShelfWorld& w, const Arm& arm, const ToolRegion& region, const VectorXd& q) {
+  w.report(q, /*all_distances=*/true);
+  const double outside = region.violation(w.last_tool(arm.frame));
+  if (outside > 0) return -1 - outside;
+  const auto& r = w.last();
+  const auto& radii = w.robot().radii();
+  const double pad = w.scene().padding;
+  // Self: this arm's spheres only (the other arm's overlaps are not this search's to fix): the
+  // deepest overlap of one of them, else the closest pair's clearance when its first sphere (the
+  // one the report names) is on this arm.
+  double self = std::numeric_limits<double>::infinity(), env = self, body = self;
+  const auto on_arm = [&](Index i) { return i >= 0 && arm.sphere_on_arm[static_cast<std::size_t>(i)]; };
+  for (Index i = 0; i < radii.size(); ++i)
+    if (on_arm(i) && r[2].penetration(i) > 0) self = std::min(self, -r[2].penetration(i));
+  if (!std::isfinite(self) && on_arm(r[2].closest_sphere)) self = r[2].min_clearance;
+  for (Index i = 0; i < radii.size(); ++i) {
+    if (!on_arm(i)) continue;
+    env = std::min(env, r[0].distance(i) - radii(i) - pad - w.scene().environment_margin);
+    if (w.static_mask()[static_cast<std::size_t>(i)])
+      body = std::min(body, r[1].distance(i) - radii(i) - pad - w.scene().static_body_margin);
+  }
+  // The smallest slack of all. Deep in a cell the 5 cm environment margin and the padded
+  // upper-arm/elbow spheres (links 2 and 4, whose padded spheres overlap in about half of the
+  // joint space) compete; satisfying the self check first (tried) costs 2-7 cm of environment
+  // clearance in the top cells, so both share the shortfall instead.
+  return std::min({self, env, body});
+}
+
+struct Search {
+  const kinematics::Model<double>& model;
+  std::vector<examples::ShelfWorld*> worlds;  // the score is the worst over these
+  std::vector<double> fronts;                 // their shelves' front faces
+  Kind kind;
+  int ik_seeds, climb_steps;
+  mutable int ik_converged = 0;  // of the last improve()
+
+  double score(const Arm& arm, int side, const VectorXd& q) const {
+    double s = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < worlds.size(); ++k)
+      s = std::min(s, arm_score(*worlds[k], arm, tool_region(kind, fronts[k], side), q));
+    return s;
+  }
+
+  // Improves the arm's joints in q (steps 2-3); returns the score reached.
+  double improve(const Arm& arm, int side, VectorXd& q, Rng& rng) const {
+    const ToolRegion region = tool_region(kind, fronts.front(), side);
+    const VectorXd lo = model.lower_limits(), hi = model.upper_limits();
+    kinematics::Data<double> data(model);
+    kinematics::IkWorkspace<double> ws(model);
+    kinematics::IkResult<double> res(model);
+    kinematics::IkOptions<double> io;
+    io.restarts = 20;
+    struct Candidate {
+      double score;
+      VectorXd q;
+    };
+    std::vector<Candidate> cands;
+    ik_converged = 0;
+    const double kPi = std::numbers::pi;
+    for (int k = 0; k < ik_seeds; ++k) {
+      VectorXd seed = q;  // the first from the current joints, the others random in limits
+      if (k > 0)
+        for (int j : arm.chain.q_indices) seed(j) = rng.uniform(lo(j), hi(j));
+      // A random point of the box, the fingers tilted within the cone and rolled at random (the
+      // box centre with straight fingers is out of reach in some cells, e.g. Hard's top row).
+      kinematics::IkTarget<double> t;
+      for (int i = 0; i < 3; ++i) t.p(i) = rng.uniform(region.lo(i), region.hi(i));
+      const double tilt = rng.uniform(-0.75, 0.75) * region.max_angle, turn = rng.uniform(-kPi, kPi);
+      const Vector3d tilt_axis(0, std::cos(turn), std::sin(turn));  // any axis normal to +x
+      t.R = Eigen::AngleAxisd(tilt, tilt_axis).toRotationMatrix() * fingers_forward(rng.uniform(-kPi, kPi));
+      io.seed = rng.next_u64();
+      kinematics::solve_ik(model, data, arm.chain, t, seed, io, ws, res);
+      if (!res.converged) continue;
+      ++ik_converged;
+      cands.push_back({score(arm, side, res.q), res.q});
+    }
+    cands.push_back({score(arm, side, q), q});  // the current one competes too
+    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+    // Hill-climb the best few briefly, then the winner for the rest of the budget.
+    const std::size_t few = std::min<std::size_t>(8, cands.size());
+    auto climb = [&](Candidate& c, int steps) {
+      double sigma = 0.05;
+      VectorXd trial = c.q;
+      for (int it = 0; it < steps; ++it) {
+        trial = c.q;
+        for (int j : arm.chain.q_indices)
+          trial(j) = std::clamp(c.q(j) + sigma * rng.normal(), lo(j) + 1e-6, hi(j) - 1e-6);
+        const double s = score(arm, side, trial);
+        if (s >= c.score) {
+          c.score = s;
+          c.q = trial;
+          sigma = std::min(0.3, sigma * 1.2);
+        } else {
+          sigma = std::max(0.002, sigma * 0.97);
+        }
+      }
+    };
+    for (std::size_t i = 0; i < few; ++i) climb(cands[i], climb_steps / 8);
+    std::sort(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(few),
+              [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+    climb(cands.front(), climb_steps);
+    q = cands.front().q;
+    return cands.front().score;
+  }
+};
+
+json vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  json a = json::array();
+  for (Index i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+double round_to(double v, double step) { return std::round(v / step) * step; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto opt = examples::parse_options(
+      argc, argv, "find_shelf_configurations",
+      "Finds the Neutral, Bottom and Top configurations of the shelf experiment (thesis ch. 4.5.2)\n"
+      "for the Easy and Hard shelves with motiongen's IK and a clearance-maximizing search, and\n"
+      "writes them with their field and exact clearances (simulated Centauro model).",
+      {{"write", "also write the configurations file here (e.g. examples/planning/shelf_configurations.json)", ""},
+       {"climb-steps", "hill-climb steps per arm and pass (0: mode default)", "0"}});
+  try {
+    const auto model = examples::centauro_planning_model();
+    examples::ShelfWorld easy(model, examples::shelf_scene_file("shelf_easy"));
+    examples::ShelfWorld hard(model, examples::shelf_scene_file("shelf_hard"));
+    const double front_easy = 0.65, front_hard = 0.55;  // examples/scenes/README.md
+    const auto& robot = easy.robot();
+
+    Arm arms[2];
+    const char* tips[2] = {"left_hand_tcp", "right_hand_tcp"};
+    for (int a = 0; a < 2; ++a) {
+      arms[a].chain = kinematics::make_chain(model, "torso_2", tips[a]);
+      arms[a].frame = a;
+      arms[a].sphere_on_arm.assign(static_cast<std::size_t>(robot.num_spheres()), 0);
+      for (Index s = 0; s < robot.num_spheres(); ++s)
+        for (int l = robot.sphere_link(s); l > 0; l = model.parent(l))
+          if (model.q_index(l) >= 0 &&
+              std::find(arms[a].chain.q_indices.begin(), arms[a].chain.q_indices.end(), model.q_index(l)) !=
+                  arms[a].chain.q_indices.end()) {
+            arms[a].sphere_on_arm[static_cast<std::size_t>(s)] = 1;
+            break;
+          }
+    }
+
+    int steps = std::stoi(opt.extra.at("climb-steps"));
+    if (steps <= 0) steps = opt.pick(8000, 2000, 200);
+    const int ik_seeds = opt.pick(96, 32, 8);
+    Rng rng(opt.seed);
+
+    json file;
+    file["format_version"] = 1;
+    file["joints"] = json::array();
+    for (int i = 0; i < model.nq(); ++i) file["joints"].push_back(model.joint_name(i));
+    json clear;
+    bool all_ok = true;
+    std::cout << std::fixed << std::setprecision(4)
+              << "shelf  config   field env/slack   static/slack      self   | exact env  static    self  | free "
+                 "field exact | tool L (x y z)            tool R\n";
+    auto measure = [&](const std::string& shelf, examples::ShelfWorld& w, Kind kind, const VectorXd& q) {
+      const examples::ShelfClearances c = w.clearances(q);
+      const Pose<double> XL = w.last_tool(0), XR = w.last_tool(1);
+      all_ok = all_ok && c.field_free && c.exact_free;
+      const auto link_of = [&](Index sphere) {
+        return sphere < 0 ? std::string("-") : model.link_name(w.robot().sphere_link(sphere));
+      };
+      const std::string env_link = link_of(w.last()[0].closest_sphere), static_link = link_of(w.last()[1].closest_sphere),
+                        self_link = link_of(w.last()[2].closest_sphere);
+      std::cout << std::setw(5) << shelf << "  " << std::setw(7) << to_string(kind) << "  " << std::setw(7) << c.env
+                << "/" << std::setw(7) << c.env_slack << "  " << std::setw(7) << c.static_body << "/" << std::setw(7)
+                << c.static_slack << "  " << std::setw(7) << c.self << "  | " << std::setw(7) << c.exact_env << "  "
+                << std::setw(7) << c.exact_static << "  " << std::setw(7) << c.exact_self << " |  " << c.field_free
+                << "     " << c.exact_free << "   | " << XL.p.transpose() << "   " << XR.p.transpose() << "\n"
+                << "        closest spheres on links: environment " << env_link << ", static body " << static_link
+                << ", self " << self_link << "\n";
+      file[shelf][to_string(kind)] = vec(q.unaryExpr([](double v) { return round_to(v, 1e-6); }));
+      clear[shelf][to_string(kind)] = {
+          {"field", {{"environment", c.env}, {"environment_slack", c.env_slack}, {"static_body", c.static_body},
+                     {"static_body_slack", c.static_slack}, {"self", c.self}, {"outside_region", c.outside},
+                     {"closest_links", {{"environment", env_link}, {"static_body", static_link}, {"self", self_link}}},
+                     {"free", c.field_free}}},
+          {"exact", {{"environment_fcl", c.exact_env}, {"static_body", c.exact_static}, {"self", c.exact_self},
+                     {"free", c.exact_free}}},
+          {"tool_points", {{"left_hand_tcp", vec(XL.p)}, {"right_hand_tcp", vec(XR.p)}}}};
+    };
+
+    VectorXd neutral = model.neutral_configuration();
+    for (Kind kind : {Kind::kNeutral, Kind::kBottom, Kind::kTop}) {
+      std::vector<std::pair<std::string, examples::ShelfWorld*>> targets;
+      if (kind == Kind::kNeutral)
+        targets = {{"neutral", nullptr}};
+      else
+        targets = {{"easy", &easy}, {"hard", &hard}};
+      for (const auto& [label, world] : targets) {
+        Search search{model, {}, {}, kind, ik_seeds, steps};
+        if (world == nullptr) {
+          search.worlds = {&easy, &hard};
+          search.fronts = {front_easy, front_hard};
+        } else {
+          search.worlds = {world};
+          search.fronts = {world == &easy ? front_easy : front_hard};
+        }
+        // Start from Neutral so the other arm is out of the shelf while one arm is searched.
+        VectorXd q = neutral;
+        double score_l = 0, score_r = 0;
+        for (int pass = 0; pass < 3; ++pass) {
+          const int a = pass == 1 ? 1 : 0;
+          (a == 0 ? score_l : score_r) = search.improve(arms[a], a == 0 ? 1 : -1, q, rng);
+          std::cout << "  pass " << pass << " (" << (a == 0 ? "left" : "right") << "): " << search.ik_converged << " of "
+                    << ik_seeds << " IK solves converged\n";
+        }
+        std::cout << "  search " << to_string(kind) << " (" << label << "): arm scores (smallest slack, m) left "
+                  << score_l << ", right " << score_r << "\n";
+        if (kind == Kind::kNeutral) {
+          neutral = q;
+          measure("easy", easy, kind, q);
+          measure("hard", hard, kind, q);
+        } else {
+          measure(label, *world, kind, q);
+        }
+      }
+    }
+    file["notes"] =
+        "Shelf experiment (thesis ch. 4.5.2) on the 14-DoF Centauro planning model (torso_yaw locked at 0). "
+        "Found by examples/planning/find_shelf_configurations.cpp (seed " +
+        std::to_string(opt.seed) +
+        "): IK to a tool-point box (fingers into the cell), then a clearance-maximizing hill climb. "
+        "'clearances': field values are the padded spheres' clearance (1 cm padding) before the margin "
+        "(environment 5 cm, static body 1 cm); exact values are the unpadded spheres against the exact scene "
+        "(FCL), the static body's primitives and each other. Neutral is the same for Easy and Hard.";
+    file["clearances"] = clear;
+
+    json summary = {{"all_free", all_ok}, {"seed", opt.seed}, {"climb_steps", steps},
+                    {"mode", examples::to_string(opt.mode)}, {"configurations", file}};
+    std::ofstream(opt.out / "summary.json") << summary.dump(2) << "\n";
+    std::ofstream(opt.out / "shelf_configurations.json") << file.dump(2) << "\n";
+    if (!opt.extra.at("write").empty()) {
+      std::ofstream(opt.extra.at("write")) << file.dump(2) << "\n";
+      std::cout << "wrote " << opt.extra.at("write") << "\n";
+    }
+    std::cout << "wrote " << (opt.out / "shelf_configurations.json").string() << "; all free: " << all_ok << "\n";
+    // A smoke run's short search need not reach every margin; the full one must.
+    return all_ok || opt.mode == examples::RunMode::kSmoke ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "find_shelf_configurations: " << e.what() << "\n";
+    return 1;
+  }
+}
