@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,30 @@ class ShelfWorld {
     for (std::size_t p = 0; p < result_.parts.size(); ++p)
       if (result_[p].within_margin > 0 || result_[p].colliding > 0) return false;
     return result_[0].outside_count == 0;
+  }
+
+  /// The planners' verdict with the environment margin and the self-collision padding lowered to
+  /// the given values (everything else as the scene has it): for problems whose start or goal
+  /// cannot meet the scene's values (deep-in-cell shelf configurations). set_relaxed first.
+  bool relaxed_free(const Eigen::VectorXd& q) {
+    check(relaxed_parts_.has_value(), "ShelfWorld::relaxed_free: call set_relaxed first");
+    collision::collision_report(robot_, *relaxed_parts_, options_, q, scratch_, relaxed_result_);
+    for (const auto& p : relaxed_result_.parts)
+      if (p.within_margin > 0 || p.colliding > 0) return false;
+    if (relaxed_result_[0].outside_count > 0) return false;
+    relaxed_self_->evaluate(scratch_.centers_of(0), 0.0, self_result_);
+    return self_result_.colliding_pairs == 0;
+  }
+  void set_relaxed(double environment_margin, double self_padding) {
+    check(environment_margin >= 0 && environment_margin <= scene_.environment_margin,
+          "ShelfWorld::set_relaxed: environment margin ", environment_margin, " outside [0, ", scene_.environment_margin, "]");
+    check(self_padding >= 0 && self_padding <= scene_.padding, "ShelfWorld::set_relaxed: self padding ", self_padding,
+          " outside [0, ", scene_.padding, "]");
+    relaxed_self_.emplace(robot_, acm_, self_padding);
+    relaxed_parts_.emplace(collision::collision_parts(
+        collision::environment_part(env_.sdf(), environment_margin),
+        collision::static_body_part(body_.field(), scene_.static_body_margin, mask_)));
+    relaxed_result_ = collision::CollisionResult<double>(relaxed_parts_->size(), robot_.num_spheres());
   }
 
   /// The last report (after field_free or report), part 0 environment, 1 static body, 2 self.
@@ -201,6 +226,11 @@ class ShelfWorld {
   collision::FclSphereSet fcl_spheres_;
   collision::PrimitiveUnion<double> static_shapes_;
   collision::SelfCollisionResult<double> self_result_;
+  using FieldParts = collision::CollisionParts<collision::FieldPart<collision::VoxelSdf<double>>,
+                                               collision::FieldPart<collision::VoxelSdf<double>>>;
+  std::optional<collision::SelfCollisionPairs<double>> relaxed_self_;
+  std::optional<FieldParts> relaxed_parts_;
+  collision::CollisionResult<double> relaxed_result_;
 };
 
 /// Centauro's planning model of the thesis (ch. 4.5.1, common/robots.hpp): torso_yaw locked at 0,
