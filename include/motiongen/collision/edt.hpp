@@ -13,11 +13,21 @@
 // in voxel units. Raw centre-to-centre values (+1 next to an obstacle) overstate clearance by
 // half a voxel on average and by up to ~1.3 voxels with interpolation. With no site at all
 // (an empty or a full grid) the distance is capped at the grid diagonal, so values stay finite.
+//
+// Speed (issue 13). Each pass is a set of independent 1-D lines, so FieldBuildOptions::threads
+// splits every pass's lines into contiguous ranges, one per thread; every line is computed by
+// the same code whatever the split, so the result is the serial one bit for bit (tested). For a
+// binary image the x pass is the distance to the nearest site along the row (two sweeps, the
+// same value FH gives); lines that are all zero or all +inf are left as they are (FH would
+// return them unchanged), which makes the inside transform nearly free away from obstacles.
 #pragma once
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,42 +40,245 @@ namespace motiongen::collision {
 /// Voxel counts along x, y, z; linear index x + nx * (y + ny * z) (x fastest).
 using GridDims = Eigen::Array<Index, 3, 1>;
 
+/// How a distance field is built. threads: how many threads run each EDT pass (and the
+/// lower-bound table); 1 runs everything on the calling thread. Any count gives the same field.
+struct FieldBuildOptions {
+  int threads = 1;
+};
+
+/// Throws a motiongen::Error naming `where` (streamed parts) unless threads >= 1.
+template <class... Where>
+void check_build_options(const FieldBuildOptions& options, const Where&... where) {
+  check(options.threads >= 1, where..., ": FieldBuildOptions::threads must be >= 1, got ", options.threads);
+}
+
 namespace detail {
 
+/// Runs body(begin, end, worker) over [0, count) cut into min(threads, count) contiguous ranges,
+/// range 0 on the calling thread. The body must not throw (its scratch is allocated before).
+template <class Body>
+void parallel_ranges(Index count, int threads, const Body& body) {
+  const Index t = std::max<Index>(1, std::min<Index>(threads, count));
+  if (t == 1) {
+    body(Index(0), count, 0);
+    return;
+  }
+  std::vector<std::jthread> workers;
+  workers.reserve(static_cast<std::size_t>(t - 1));
+  auto range_begin = [&](Index w) { return count * w / t; };
+  for (Index w = 1; w < t; ++w)
+    workers.emplace_back([&body, w, b = range_begin(w), e = range_begin(w + 1)] { body(b, e, int(w)); });
+  body(Index(0), range_begin(1), 0);
+}  // the jthreads join here
+
 /// 1-D squared transform of f (stride `stride` in `data`, n samples), in place. Samples with
-/// f = +inf are not sites (skipped, so no inf - inf arises). v (n) and z (n + 1) are scratch.
-inline void fh_transform_1d(float* data, Index n, Index stride, double* f, Index* v, double* z) {
+/// f = +inf are not sites (skipped, so no inf - inf arises). g (n), v (n), zn and zd (n + 1 each)
+/// are scratch. Returns false when the line is left as it was: all +0 (each sample is its own
+/// nearest site; bits compared, so -0 is transformed) or without a finite sample (+inf stays).
+///
+/// The envelope's boundaries are kept as fractions zn / zd (zd > 0) and compared by cross
+/// multiplication instead of FH's division: a division's latency sat on the critical path of
+/// every insertion. For integer samples (every EDT of a binary image) numerators and products are
+/// integers far below 2^53, so each comparison is exact and the result is the exact minimum.
+inline bool fh_transform_1d(float* data, Index n, Index stride, double* g, Index* v, double* zn, double* zd) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  for (Index q = 0; q < n; ++q) f[q] = data[q * stride];
+  bool all_zero = true, any_site = false;
+  for (Index q = 0; q < n; ++q) {
+    const float x = data[q * stride];
+    all_zero &= std::bit_cast<std::uint32_t>(x) == 0u;
+    any_site |= x != std::numeric_limits<float>::infinity();
+    g[q] = x;
+  }
+  if (all_zero || !any_site) return false;
+  // From here g(p) = f(p) + p^2: parabola p meets parabola r < p at s = (g(p) - g(r)) / 2(p - r).
   Index k = -1;  // index of the rightmost parabola of the envelope
   for (Index q = 0; q < n; ++q) {
-    if (f[q] == kInf) continue;
-    const double fq = f[q] + double(q) * double(q);
+    if (g[q] == kInf) continue;
+    g[q] += double(q) * double(q);
     if (k < 0) {
       k = 0;
       v[0] = q;
-      z[0] = -kInf;
-      z[1] = kInf;
+      zn[0] = -kInf, zd[0] = 1;
+      zn[1] = kInf, zd[1] = 1;
       continue;
     }
-    // Intersection with the rightmost parabola; pop those that the new one hides.
-    double s = (fq - (f[v[k]] + double(v[k]) * double(v[k]))) / (2.0 * double(q - v[k]));
-    while (s <= z[k]) {
+    // Intersection with the rightmost parabola; pop those that the new one hides (s <= z[k]).
+    double num = g[q] - g[v[k]], den = 2.0 * double(q - v[k]);
+    while (num * zd[k] <= zn[k] * den) {
       --k;
-      s = (fq - (f[v[k]] + double(v[k]) * double(v[k]))) / (2.0 * double(q - v[k]));
+      num = g[q] - g[v[k]], den = 2.0 * double(q - v[k]);
     }
     ++k;
     v[k] = q;
-    z[k] = s;
-    z[k + 1] = kInf;
+    zn[k] = num, zd[k] = den;
+    zn[k + 1] = kInf, zd[k + 1] = 1;
   }
-  if (k < 0) return;  // no site on this line: it stays +inf
   Index j = 0;
   for (Index q = 0; q < n; ++q) {
-    while (z[j + 1] < double(q)) ++j;
+    while (zn[j + 1] < double(q) * zd[j + 1]) ++j;  // z[j + 1] < q
     const double dq = double(q - v[j]);
-    data[q * stride] = static_cast<float>(dq * dq + f[v[j]]);
+    const double fv = g[v[j]] - double(v[j]) * double(v[j]);
+    data[q * stride] = static_cast<float>(dq * dq + fv);
   }
+  return true;
+}
+
+/// Lines of the y and z passes are gathered this many at a time (neighbouring x) into a
+/// contiguous tile: each cache line and page of the grid is then read once per tile, not once
+/// per line (the z lines of a 2 m grid at 1 cm are 160 KB apart).
+inline constexpr Index kTileLines = 16;
+
+/// Scratch of one thread: the 1-D transform's buffers for lines up to n samples, and a tile.
+struct LineScratch {
+  explicit LineScratch(Index n)
+      : g(static_cast<std::size_t>(n)),
+        zn(static_cast<std::size_t>(n + 1)),
+        zd(static_cast<std::size_t>(n + 1)),
+        v(static_cast<std::size_t>(n)),
+        tile(static_cast<std::size_t>(n * kTileLines)) {}
+  std::vector<double> g, zn, zd;
+  std::vector<Index> v;
+  std::vector<float> tile;
+};
+
+inline std::vector<LineScratch> make_line_scratch(const GridDims& dims, int threads) {
+  return std::vector<LineScratch>(static_cast<std::size_t>(threads), LineScratch(dims.maxCoeff()));
+}
+
+/// The 1-D transform of every line along y (axis 1) or z (axis 2), on `threads` threads: the
+/// outer index (z for y lines, y for z lines) split into contiguous ranges; `skip_outer(o)` true
+/// says that outer slice holds no site and is left as it is.
+template <class Skip>
+void transform_axis(float* f, const GridDims& dims, int axis, int threads, std::vector<LineScratch>& scratch,
+                    const Skip& skip_outer) {
+  const Index nx = dims(0), ny = dims(1), nz = dims(2);
+  const Index n = axis == 1 ? ny : nz, stride = axis == 1 ? nx : nx * ny;
+  const Index outer = axis == 1 ? nz : ny, outer_stride = axis == 1 ? nx * ny : nx;
+  parallel_ranges(outer, threads, [&](Index o0, Index o1, int w) {
+    LineScratch& s = scratch[static_cast<std::size_t>(w)];
+    for (Index o = o0; o < o1; ++o) {
+      if (skip_outer(o)) continue;
+      float* base = f + o * outer_stride;
+      for (Index x0 = 0; x0 < nx; x0 += kTileLines) {
+        const Index lines = std::min(kTileLines, nx - x0);
+        float* tile = s.tile.data();
+        for (Index q = 0; q < n; ++q)  // gather: line l of the tile is contiguous
+          for (Index l = 0; l < lines; ++l) tile[l * n + q] = base[x0 + l + q * stride];
+        for (Index l = 0; l < lines; ++l) {
+          if (!fh_transform_1d(tile + l * n, n, 1, s.g.data(), s.v.data(), s.zn.data(), s.zd.data())) continue;
+          for (Index q = 0; q < n; ++q) base[x0 + l + q * stride] = tile[l * n + q];
+        }
+      }
+    }
+  });
+}
+
+/// For each x row (index y + ny z) of a binary image: the first and one past the last occupied
+/// voxel (first == nx: none).
+struct RowSpan {
+  Index first = 0, last = 0;
+};
+
+/// Squared distance along each row to the nearest site of one kind (sites[q] == site_value),
+/// +inf without one; FH on a 0/+inf row gives the same values, (q - nearest site)^2 in double.
+inline void nearest_site_row(const std::uint8_t* o, Index nx, bool site_value, float* out) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  Index last = -1;  // forward sweep: the last site at or before q
+  for (Index q = 0; q < nx; ++q) {
+    if ((o[q] != 0) == site_value) last = q;
+    const double a = double(q - last);
+    out[q] = last < 0 ? kInf : static_cast<float>(a * a);
+  }
+  Index next = -1;  // backward sweep: the first site at or after q, if nearer
+  for (Index q = nx - 1; q >= 0; --q) {
+    if ((o[q] != 0) == site_value) next = q;
+    if (next >= 0) {
+      const double a = double(next - q);
+      out[q] = std::min(out[q], static_cast<float>(a * a));
+    }
+  }
+}
+
+/// The signed transform of `occupied` into `result` (dims.prod() floats), each value times
+/// `scale` (in float, after rounding the voxel-unit value to float: 1 keeps voxel units).
+///
+/// Both transforms are exact on integer squared distances, so how the work is cut changes no
+/// bit. The outside transform runs over the whole grid; slices with no site skip the y pass.
+/// The inside transform (depth of occupied voxels) runs only over the box of occupied voxels
+/// grown by one voxel (clipped to the grid): the nearest free voxel of an occupied one lies in
+/// it, since projecting any free voxel onto that box gives a free voxel at most as far.
+inline void signed_distance_transform_into(const std::vector<std::uint8_t>& occupied, const GridDims& dims,
+                                           float* result, float scale, int threads) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const Index nx = dims(0), ny = dims(1), nz = dims(2), rows = ny * nz;
+  const std::uint8_t* occ = occupied.data();
+  float* out = result;  // the outside transform is computed in place in the result
+  std::vector<LineScratch> scratch = make_line_scratch(dims, threads);
+  // x pass of the outside transform, and each row's occupied span.
+  std::vector<RowSpan> spans(static_cast<std::size_t>(rows));
+  parallel_ranges(rows, threads, [&](Index r0, Index r1, int) {
+    for (Index r = r0; r < r1; ++r) {
+      const std::uint8_t* o = occ + nx * r;
+      RowSpan& span = spans[static_cast<std::size_t>(r)];
+      span.first = std::find_if(o, o + nx, [](std::uint8_t c) { return c != 0; }) - o;
+      span.last = nx;
+      while (span.last > span.first && o[span.last - 1] == 0) --span.last;
+      if (span.first == nx) std::fill(out + nx * r, out + nx * (r + 1), kInf);
+      else nearest_site_row(o, nx, true, out + nx * r);
+    }
+  });
+  // The box of occupied voxels, from the spans (serial: one entry a row).
+  Index lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};  // inclusive
+  std::vector<std::uint8_t> slab_has_site(static_cast<std::size_t>(nz), 0);
+  for (Index zi = 0; zi < nz; ++zi)
+    for (Index y = 0; y < ny; ++y) {
+      const RowSpan& span = spans[static_cast<std::size_t>(y + ny * zi)];
+      if (span.first == nx) continue;
+      slab_has_site[static_cast<std::size_t>(zi)] = 1;
+      lo[0] = std::min(lo[0], span.first);
+      hi[0] = std::max(hi[0], span.last - 1);
+      lo[1] = std::min(lo[1], y), hi[1] = std::max(hi[1], y);
+      lo[2] = std::min(lo[2], zi), hi[2] = std::max(hi[2], zi);
+    }
+  transform_axis(out, dims, 1, threads, scratch, [&](Index zi) { return slab_has_site[static_cast<std::size_t>(zi)] == 0; });
+  transform_axis(out, dims, 2, threads, scratch, [](Index) { return false; });
+  // The inside transform over the grown box (nothing when no voxel is occupied).
+  std::vector<float> in;
+  GridDims sub = GridDims::Zero();
+  Index off[3] = {0, 0, 0};
+  if (hi[0] >= 0) {
+    for (int a = 0; a < 3; ++a) {
+      off[a] = std::max<Index>(lo[a] - 1, 0);
+      sub(a) = std::min<Index>(hi[a] + 1, dims(a) - 1) - off[a] + 1;
+    }
+    in.resize(static_cast<std::size_t>(sub.prod()));
+    parallel_ranges(sub(1) * sub(2), threads, [&](Index r0, Index r1, int) {
+      for (Index r = r0; r < r1; ++r) {
+        const Index y = off[1] + r % sub(1), zi = off[2] + r / sub(1);
+        nearest_site_row(occ + off[0] + nx * (y + ny * zi), sub(0), false, in.data() + sub(0) * r);
+      }
+    });
+    transform_axis(in.data(), sub, 1, threads, scratch, [](Index) { return false; });
+    transform_axis(in.data(), sub, 2, threads, scratch, [](Index) { return false; });
+  }
+  const double cap = std::sqrt(double(nx * nx + ny * ny + nz * nz));
+  parallel_ranges(rows, threads, [&](Index r0, Index r1, int) {
+    for (Index r = r0; r < r1; ++r) {
+      const Index y = r % ny, zi = r / ny;
+      for (Index x = 0; x < nx; ++x) {
+        const auto u = static_cast<std::size_t>(x + nx * r);
+        if (occ[u]) {
+          // An occupied voxel lies in the grown box.
+          const float d2 = in[static_cast<std::size_t>((x - off[0]) + sub(0) * ((y - off[1]) + sub(1) * (zi - off[2])))];
+          const double d = d2 == kInf ? cap : std::sqrt(double(d2)) - 0.5;
+          out[u] = static_cast<float>(-d) * scale;
+        } else {
+          const double d = out[u] == kInf ? cap : std::sqrt(double(out[u])) - 0.5;
+          out[u] = static_cast<float>(d) * scale;
+        }
+      }
+    }
+  });
 }
 
 }  // namespace detail
@@ -74,51 +287,34 @@ inline void fh_transform_1d(float* data, Index n, Index stride, double* f, Index
 /// finite values are allowed: it is the transform of a sampled function). Afterwards f(x) is
 /// min over y of |x - y|^2 + f_in(y); +inf stays only if there was no finite sample at all.
 /// Squared distances are integers below 2^24 for grids up to ~2300 voxels a side, exact in float.
-inline void squared_distance_transform(std::vector<float>& f, const GridDims& dims) {
+inline void squared_distance_transform(std::vector<float>& f, const GridDims& dims,
+                                       const FieldBuildOptions& options = {}) {
   check(dims.minCoeff() >= 1, "squared_distance_transform: dims must be >= 1, got (", dims(0), ", ", dims(1), ", ",
         dims(2), ")");
   check_size(static_cast<Index>(f.size()), dims.prod(), "squared_distance_transform: f (dims.prod() voxels)");
-  const Index n_max = dims.maxCoeff();
-  std::vector<double> f_line(static_cast<std::size_t>(n_max)), z(static_cast<std::size_t>(n_max + 1));
-  std::vector<Index> v(static_cast<std::size_t>(n_max));
-  const Index nx = dims(0), ny = dims(1), nz = dims(2);
-  for (Index zi = 0; zi < nz; ++zi)  // along x (contiguous)
-    for (Index y = 0; y < ny; ++y)
-      detail::fh_transform_1d(f.data() + nx * (y + ny * zi), nx, 1, f_line.data(), v.data(), z.data());
-  for (Index zi = 0; zi < nz; ++zi)  // along y
-    for (Index x = 0; x < nx; ++x)
-      detail::fh_transform_1d(f.data() + x + nx * ny * zi, ny, nx, f_line.data(), v.data(), z.data());
-  for (Index y = 0; y < ny; ++y)  // along z
-    for (Index x = 0; x < nx; ++x)
-      detail::fh_transform_1d(f.data() + x + nx * y, nz, nx * ny, f_line.data(), v.data(), z.data());
+  check_build_options(options, "squared_distance_transform: options");
+  std::vector<detail::LineScratch> scratch = detail::make_line_scratch(dims, options.threads);
+  const Index nx = dims(0);
+  detail::parallel_ranges(dims(1) * dims(2), options.threads, [&](Index r0, Index r1, int w) {  // along x
+    detail::LineScratch& s = scratch[static_cast<std::size_t>(w)];
+    for (Index r = r0; r < r1; ++r)
+      detail::fh_transform_1d(f.data() + nx * r, nx, 1, s.g.data(), s.v.data(), s.zn.data(), s.zd.data());
+  });
+  detail::transform_axis(f.data(), dims, 1, options.threads, scratch, [](Index) { return false; });
+  detail::transform_axis(f.data(), dims, 2, options.threads, scratch, [](Index) { return false; });
 }
 
 /// Signed EDT of an occupancy grid (nonzero = occupied) in voxel units, zero level on voxel
 /// faces (see the header comment). Values are capped at +-diagonal when a side has no voxel.
-inline std::vector<float> signed_distance_transform(const std::vector<std::uint8_t>& occupied, const GridDims& dims) {
+inline std::vector<float> signed_distance_transform(const std::vector<std::uint8_t>& occupied, const GridDims& dims,
+                                                    const FieldBuildOptions& options = {}) {
   check(dims.minCoeff() >= 1, "signed_distance_transform: dims must be >= 1, got (", dims(0), ", ", dims(1), ", ",
         dims(2), ")");
   check_size(static_cast<Index>(occupied.size()), dims.prod(), "signed_distance_transform: occupancy (dims.prod() voxels)");
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  const std::size_t n = occupied.size();
-  std::vector<float> out(n), in(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    out[i] = occupied[i] ? 0.0f : kInf;  // sites for the distance of free voxels
-    in[i] = occupied[i] ? kInf : 0.0f;   // sites for the depth of occupied voxels
-  }
-  squared_distance_transform(out, dims);
-  squared_distance_transform(in, dims);
-  const double cap = std::sqrt(double(dims(0) * dims(0) + dims(1) * dims(1) + dims(2) * dims(2)));
-  for (std::size_t i = 0; i < n; ++i) {
-    if (occupied[i]) {
-      const double d = in[i] == kInf ? cap : std::sqrt(double(in[i])) - 0.5;
-      out[i] = static_cast<float>(-d);
-    } else {
-      const double d = out[i] == kInf ? cap : std::sqrt(double(out[i])) - 0.5;
-      out[i] = static_cast<float>(d);
-    }
-  }
-  return out;
+  check_build_options(options, "signed_distance_transform: options");
+  std::vector<float> result(occupied.size());
+  detail::signed_distance_transform_into(occupied, dims, result.data(), 1.0f, options.threads);
+  return result;
 }
 
 }  // namespace motiongen::collision

@@ -32,7 +32,8 @@ namespace motiongen::collision {
 /// How long a field took to build, and how big it is.
 struct FieldBuildStats {
   double rasterize_ms = 0;  // occupancy of all objects
-  double edt_ms = 0;        // signed EDT (VoxelSdf construction)
+  double edt_ms = 0;        // signed EDT (VoxelSdf construction, with its lower-bound table)
+  int threads = 1;          // FieldBuildOptions::threads the field was built with
   Index voxels = 0;
   Index occupied = 0;
 };
@@ -117,10 +118,18 @@ OccupancyGrid<S> rasterize_scene(const Scene<S>& scene,
                                  std::optional<std::type_identity_t<S>> resolution = std::nullopt,
                                  std::vector<ObjectRasterStats>* per_object = nullptr);
 
-/// The environment field (rasterize_scene + signed EDT), with build timings.
+/// The environment field (rasterize_scene + signed EDT), with build timings. `options.threads`
+/// threads run the EDT (the field is the same for any count; 1 runs it on the calling thread).
 template <class S>
 EnvironmentField<S> build_environment_field(
-    const Scene<S>& scene, std::optional<std::type_identity_t<S>> resolution = std::nullopt);
+    const Scene<S>& scene, std::optional<std::type_identity_t<S>> resolution = std::nullopt,
+    const FieldBuildOptions& options = {});
+
+/// The same at the scene's resolution.
+template <class S>
+EnvironmentField<S> build_environment_field(const Scene<S>& scene, const FieldBuildOptions& options) {
+  return build_environment_field(scene, std::nullopt, options);
+}
 
 // ---- implementation ---------------------------------------------------------------------------
 
@@ -232,8 +241,11 @@ OccupancyGrid<S> rasterize_scene(const Scene<S>& scene,
 
 template <class S>
 EnvironmentField<S> build_environment_field(const Scene<S>& scene,
-                                            std::optional<std::type_identity_t<S>> resolution) {
+                                            std::optional<std::type_identity_t<S>> resolution,
+                                            const FieldBuildOptions& options) {
+  check_build_options(options, scene_label(scene), ": build_environment_field: options");
   FieldBuildStats stats;
+  stats.threads = options.threads;
   std::vector<ObjectRasterStats> objects;
   auto start = std::chrono::steady_clock::now();
   const OccupancyGrid<S> grid = rasterize_scene(scene, resolution, &objects);
@@ -241,7 +253,7 @@ EnvironmentField<S> build_environment_field(const Scene<S>& scene,
   stats.voxels = grid.geometry().voxel_count();
   stats.occupied = grid.occupied_count();
   start = std::chrono::steady_clock::now();
-  VoxelSdf<S> sdf(grid);
+  VoxelSdf<S> sdf(grid, options);
   stats.edt_ms = detail::milliseconds_since(start);
   return EnvironmentField<S>(std::move(sdf), scene.environment_margin, stats, std::move(objects));
 }

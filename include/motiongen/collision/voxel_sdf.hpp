@@ -58,6 +58,8 @@ namespace detail {
 class SampleBuffer {
  public:
   SampleBuffer() = default;
+  /// n samples, not initialized (the EDT writes every one).
+  [[nodiscard]] static SampleBuffer uninitialized(std::size_t n) { return SampleBuffer(n); }
   explicit SampleBuffer(const std::vector<float>& v) : SampleBuffer(v.size()) {
     std::copy(v.begin(), v.end(), data_.get());
   }
@@ -121,19 +123,19 @@ class VoxelSdf {
   static constexpr const char* kName = "VoxelSdf";
 
   /// Builds the field of `grid`'s occupancy: two exact EDTs, O(voxels). `block_size` (a power of
-  /// two, 2 to 64) sets the lower-bound blocks.
-  explicit VoxelSdf(const OccupancyGrid<S>& grid, Index block_size = 4)
+  /// two, 2 to 64) sets the lower-bound blocks; `options.threads` threads run the EDT passes and
+  /// the lower-bound table (the field is the same for any count).
+  explicit VoxelSdf(const OccupancyGrid<S>& grid, Index block_size = 4, const FieldBuildOptions& options = {})
       : geometry_(grid.geometry()) {
     check(block_size >= 2 && block_size <= 64 && (block_size & (block_size - 1)) == 0,
           "VoxelSdf: block_size must be a power of two in [2, 64], got ", block_size);
+    check_build_options(options, "VoxelSdf: options");
     block_ = block_size;
     while ((Index(1) << block_shift_) < block_) ++block_shift_;
     const float h = static_cast<float>(geometry_.resolution());
-    {
-      std::vector<float> v = signed_distance_transform(grid.occupancy(), geometry_.dims());
-      for (auto& x : v) x *= h;  // voxel units -> metres
-      values_ = detail::SampleBuffer(v);
-    }
+    // Straight into the sample buffer, in metres: no copy of the 4-byte-a-voxel field.
+    values_ = detail::SampleBuffer::uninitialized(grid.occupancy().size());
+    detail::signed_distance_transform_into(grid.occupancy(), geometry_.dims(), values_.data(), h, options.threads);
     c000_G_ = geometry_.centre_G(0, 0, 0);
     inv_h_ = S(1) / geometry_.resolution();
     // u = A p_W + b maps a world point to voxel-centre coordinates in one affine step.
@@ -144,9 +146,12 @@ class VoxelSdf {
       hi_(a) = S(geometry_.dims()(a)) - S(0.5);
       last_(a) = geometry_.dims()(a) - 2;
     }
-    build_block_minima();
+    build_block_minima(options.threads);
     border_min_ = compute_border_min();
   }
+
+  /// The same field, built with `options` (threads) and the default blocks.
+  VoxelSdf(const OccupancyGrid<S>& grid, const FieldBuildOptions& options) : VoxelSdf(grid, 4, options) {}
 
   [[nodiscard]] OutsidePolicy outside_policy() const { return policy_; }
   void set_outside_policy(OutsidePolicy policy) { policy_ = policy; }
@@ -398,26 +403,29 @@ class VoxelSdf {
 
   // Block (bx, by, bz) covers base samples i0 in [B b, B b + B - 1] per axis; their stencils
   // read samples up to B b + B, clipped to the grid.
-  void build_block_minima() {
+  void build_block_minima(int threads) {
     const GridDims& n = geometry_.dims();
     const Index B = block_;
     for (int a = 0; a < 3; ++a) block_dims_(a) = (n(a) - 2) / B + 1;  // base samples 0..n-2
     // lower_bounds() indexes the table in int32 (a grid of GridGeometry::kMaxVoxels has far fewer blocks).
     check(block_dims_.prod() < (Index(1) << 31), "VoxelSdf: ", block_dims_.prod(), " lower-bound blocks exceed int32");
     block_min_.assign(static_cast<std::size_t>(block_dims_.prod()), 0.0f);
-    for (Index bz = 0; bz < block_dims_(2); ++bz)
-      for (Index by = 0; by < block_dims_(1); ++by)
-        for (Index bx = 0; bx < block_dims_(0); ++bx) {
-          float m = std::numeric_limits<float>::infinity();
-          const Index z1 = std::min(n(2) - 1, B * bz + B), y1 = std::min(n(1) - 1, B * by + B);
-          const Index x1 = std::min(n(0) - 1, B * bx + B);
-          for (Index k = B * bz; k <= z1; ++k)
-            for (Index j = B * by; j <= y1; ++j) {
-              const float* row = values_.data() + geometry_.index(0, j, k);
-              for (Index i = B * bx; i <= x1; ++i) m = std::min(m, row[i]);
-            }
-          block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))] = m;
-        }
+    // Block layers split between threads: each writes its own entries of the table.
+    detail::parallel_ranges(block_dims_(2), threads, [&](Index bz0, Index bz1, int) {
+      for (Index bz = bz0; bz < bz1; ++bz)
+        for (Index by = 0; by < block_dims_(1); ++by)
+          for (Index bx = 0; bx < block_dims_(0); ++bx) {
+            float m = std::numeric_limits<float>::infinity();
+            const Index z1 = std::min(n(2) - 1, B * bz + B), y1 = std::min(n(1) - 1, B * by + B);
+            const Index x1 = std::min(n(0) - 1, B * bx + B);
+            for (Index k = B * bz; k <= z1; ++k)
+              for (Index j = B * by; j <= y1; ++j) {
+                const float* row = values_.data() + geometry_.index(0, j, k);
+                for (Index i = B * bx; i <= x1; ++i) m = std::min(m, row[i]);
+              }
+            block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))] = m;
+          }
+    });
   }
 
   template <class D>
