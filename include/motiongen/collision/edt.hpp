@@ -113,12 +113,19 @@ inline bool fh_transform_1d(float* data, Index n, Index stride, double* g, Index
     zn[k] = num, zd[k] = den;
     zn[k + 1] = kInf, zd[k + 1] = 1;
   }
-  Index j = 0;
-  for (Index q = 0; q < n; ++q) {
-    while (zn[j + 1] < double(q) * zd[j + 1]) ++j;  // z[j + 1] < q
-    const double dq = double(q - v[j]);
-    const double fv = g[v[j]] - double(v[j]) * double(v[j]);
-    data[q * stride] = static_cast<float>(dq * dq + fv);
+  // Read the envelope off segment by segment: parabola j serves the q with z[j] <= q <= z[j + 1]
+  // (FH's reading; a tie goes to the left one), i.e. up to floor(z[j + 1]). For integer samples
+  // the quotient's floor is exact (the fraction is at least 1 / zd away from the next integer).
+  // The loop over a segment has no branch, so the compiler vectorizes it.
+  Index q = 0;
+  for (Index j = 0; j <= k && q < n; ++j) {
+    const double last = j == k ? double(n) : std::floor(zn[j + 1] / zd[j + 1]) + 1;
+    const Index end = static_cast<Index>(std::clamp(last, 0.0, double(n)));  // clamped before the cast
+    const double vj = double(v[j]), fv = g[v[j]] - vj * vj;
+    for (; q < end; ++q) {
+      const double dq = double(q) - vj;
+      data[q * stride] = static_cast<float>(dq * dq + fv);
+    }
   }
   return true;
 }
@@ -164,10 +171,12 @@ void transform_axis(float* f, const GridDims& dims, int axis, int threads, std::
         float* tile = s.tile.data();
         for (Index q = 0; q < n; ++q)  // gather: line l of the tile is contiguous
           for (Index l = 0; l < lines; ++l) tile[l * n + q] = base[x0 + l + q * stride];
-        for (Index l = 0; l < lines; ++l) {
-          if (!fh_transform_1d(tile + l * n, n, 1, s.g.data(), s.v.data(), s.zn.data(), s.zd.data())) continue;
-          for (Index q = 0; q < n; ++q) base[x0 + l + q * stride] = tile[l * n + q];
-        }
+        bool changed = false;
+        for (Index l = 0; l < lines; ++l)
+          changed |= fh_transform_1d(tile + l * n, n, 1, s.g.data(), s.v.data(), s.zn.data(), s.zd.data());
+        if (!changed) continue;
+        for (Index q = 0; q < n; ++q)  // scatter in the gather's order (unchanged lines write what they read)
+          for (Index l = 0; l < lines; ++l) base[x0 + l + q * stride] = tile[l * n + q];
       }
     }
   });
@@ -210,7 +219,7 @@ inline void nearest_site_row(const std::uint8_t* o, Index nx, bool site_value, f
 inline void signed_distance_transform_into(const std::vector<std::uint8_t>& occupied, const GridDims& dims,
                                            float* result, float scale, int threads) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
-  const Index nx = dims(0), ny = dims(1), nz = dims(2), rows = ny * nz;
+  const Index nx = dims(0), ny = dims(1), nz = dims(2), rows = ny * nz, n_voxels = dims.prod();
   const std::uint8_t* occ = occupied.data();
   float* out = result;  // the outside transform is computed in place in the result
   std::vector<LineScratch> scratch = make_line_scratch(dims, threads);
@@ -262,23 +271,36 @@ inline void signed_distance_transform_into(const std::vector<std::uint8_t>& occu
     transform_axis(in.data(), sub, 2, threads, scratch, [](Index) { return false; });
   }
   const double cap = std::sqrt(double(nx * nx + ny * ny + nz * nz));
-  parallel_ranges(rows, threads, [&](Index r0, Index r1, int) {
-    for (Index r = r0; r < r1; ++r) {
-      const Index y = r % ny, zi = r / ny;
-      for (Index x = 0; x < nx; ++x) {
-        const auto u = static_cast<std::size_t>(x + nx * r);
-        if (occ[u]) {
-          // An occupied voxel lies in the grown box.
-          const float d2 = in[static_cast<std::size_t>((x - off[0]) + sub(0) * ((y - off[1]) + sub(1) * (zi - off[2])))];
-          const double d = d2 == kInf ? cap : std::sqrt(double(d2)) - 0.5;
-          out[u] = static_cast<float>(-d) * scale;
-        } else {
-          const double d = out[u] == kInf ? cap : std::sqrt(double(out[u])) - 0.5;
-          out[u] = static_cast<float>(d) * scale;
-        }
+  // Every voxel as if free (occupied ones read 0 here and are overwritten below), in chunks whose
+  // square roots Eigen vectorizes (a loop of std::sqrt does not, because of errno); both give the
+  // correctly rounded root.
+  parallel_ranges(n_voxels, threads, [&](Index i0, Index i1, int) {
+    constexpr Index kChunk = 256;
+    Eigen::Array<double, kChunk, 1> root;
+    for (Index c = i0; c < i1; c += kChunk) {
+      const Index len = std::min(kChunk, i1 - c);
+      for (Index j = 0; j < len; ++j) root(j) = double(out[c + j]);
+      root.head(len) = root.head(len).sqrt();
+      for (Index j = 0; j < len; ++j) {
+        const double d = out[c + j] == kInf ? cap : root(j) - 0.5;
+        out[c + j] = static_cast<float>(d) * scale;
       }
     }
   });
+  // Occupied voxels: minus their depth, from the grown box.
+  if (hi[0] >= 0) {
+    parallel_ranges(sub(1) * sub(2), threads, [&](Index r0, Index r1, int) {
+      for (Index r = r0; r < r1; ++r) {
+        const Index row = off[0] + nx * ((off[1] + r % sub(1)) + ny * (off[2] + r / sub(1)));
+        const float* d2 = in.data() + sub(0) * r;
+        for (Index x = 0; x < sub(0); ++x) {
+          if (!occ[row + x]) continue;
+          const double d = d2[x] == kInf ? cap : std::sqrt(double(d2[x])) - 0.5;
+          out[row + x] = static_cast<float>(-d) * scale;
+        }
+      }
+    });
+  }
 }
 
 }  // namespace detail
