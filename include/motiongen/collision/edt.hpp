@@ -152,12 +152,20 @@ inline std::vector<LineScratch> make_line_scratch(const GridDims& dims, int thre
   return std::vector<LineScratch>(static_cast<std::size_t>(threads), LineScratch(dims.maxCoeff()));
 }
 
+/// No work after a line's transform (see transform_axis).
+struct NoFinish {
+  static constexpr bool kActive = false;
+  void operator()(float*, Index) const {}
+};
+
 /// The 1-D transform of every line along y (axis 1) or z (axis 2), on `threads` threads: the
 /// outer index (z for y lines, y for z lines) split into contiguous ranges; `skip_outer(o)` true
-/// says that outer slice holds no site and is left as it is.
-template <class Skip>
+/// says that outer slice holds no site and is left as it is. `finish(line, n)`, when active, maps
+/// every transformed line (contiguous in the tile) to its final values before they are written
+/// back, while the tile is in cache.
+template <class Skip, class Finish = NoFinish>
 void transform_axis(float* f, const GridDims& dims, int axis, int threads, std::vector<LineScratch>& scratch,
-                    const Skip& skip_outer) {
+                    const Skip& skip_outer, const Finish& finish = {}) {
   const Index nx = dims(0), ny = dims(1), nz = dims(2);
   const Index n = axis == 1 ? ny : nz, stride = axis == 1 ? nx : nx * ny;
   const Index outer = axis == 1 ? nz : ny, outer_stride = axis == 1 ? nx * ny : nx;
@@ -171,9 +179,11 @@ void transform_axis(float* f, const GridDims& dims, int axis, int threads, std::
         float* tile = s.tile.data();
         for (Index q = 0; q < n; ++q)  // gather: line l of the tile is contiguous
           for (Index l = 0; l < lines; ++l) tile[l * n + q] = base[x0 + l + q * stride];
-        bool changed = false;
-        for (Index l = 0; l < lines; ++l)
+        bool changed = Finish::kActive;
+        for (Index l = 0; l < lines; ++l) {
           changed |= fh_transform_1d(tile + l * n, n, 1, s.g.data(), s.v.data(), s.zn.data(), s.zd.data());
+          if constexpr (Finish::kActive) finish(tile + l * n, n);
+        }
         if (!changed) continue;
         for (Index q = 0; q < n; ++q)  // scatter in the gather's order (unchanged lines write what they read)
           for (Index l = 0; l < lines; ++l) base[x0 + l + q * stride] = tile[l * n + q];
@@ -181,6 +191,28 @@ void transform_axis(float* f, const GridDims& dims, int axis, int threads, std::
     }
   });
 }
+
+/// The last step of the outside transform, on one line: signed values in metres as if every
+/// voxel were free (square roots through Eigen, which vectorizes them; std::sqrt in a loop does
+/// not, because of errno; both give the correctly rounded root).
+struct FreeValues {
+  static constexpr bool kActive = true;
+  double cap;
+  float scale;
+  void operator()(float* line, Index n) const {
+    constexpr Index kChunk = 64;
+    Eigen::Array<double, kChunk, 1> root;
+    for (Index c = 0; c < n; c += kChunk) {
+      const Index len = std::min(kChunk, n - c);
+      for (Index j = 0; j < len; ++j) root(j) = double(line[c + j]);
+      root.head(len) = root.head(len).sqrt();
+      for (Index j = 0; j < len; ++j) {
+        const double d = line[c + j] == std::numeric_limits<float>::infinity() ? cap : root(j) - 0.5;
+        line[c + j] = static_cast<float>(d) * scale;
+      }
+    }
+  }
+};
 
 /// For each x row (index y + ny z) of a binary image: the first and one past the last occupied
 /// voxel (first == nx: none).
@@ -219,7 +251,7 @@ inline void nearest_site_row(const std::uint8_t* o, Index nx, bool site_value, f
 inline void signed_distance_transform_into(const std::vector<std::uint8_t>& occupied, const GridDims& dims,
                                            float* result, float scale, int threads) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
-  const Index nx = dims(0), ny = dims(1), nz = dims(2), rows = ny * nz, n_voxels = dims.prod();
+  const Index nx = dims(0), ny = dims(1), nz = dims(2), rows = ny * nz;
   const std::uint8_t* occ = occupied.data();
   float* out = result;  // the outside transform is computed in place in the result
   std::vector<LineScratch> scratch = make_line_scratch(dims, threads);
@@ -250,7 +282,10 @@ inline void signed_distance_transform_into(const std::vector<std::uint8_t>& occu
       lo[2] = std::min(lo[2], zi), hi[2] = std::max(hi[2], zi);
     }
   transform_axis(out, dims, 1, threads, scratch, [&](Index zi) { return slab_has_site[static_cast<std::size_t>(zi)] == 0; });
-  transform_axis(out, dims, 2, threads, scratch, [](Index) { return false; });
+  // The z pass ends the outside transform: each line's signed values are made in the tile
+  // (occupied voxels read as free here and are overwritten below).
+  const double cap = std::sqrt(double(nx * nx + ny * ny + nz * nz));
+  transform_axis(out, dims, 2, threads, scratch, [](Index) { return false; }, FreeValues{cap, scale});
   // The inside transform over the grown box (nothing when no voxel is occupied).
   std::vector<float> in;
   GridDims sub = GridDims::Zero();
@@ -269,26 +304,7 @@ inline void signed_distance_transform_into(const std::vector<std::uint8_t>& occu
     });
     transform_axis(in.data(), sub, 1, threads, scratch, [](Index) { return false; });
     transform_axis(in.data(), sub, 2, threads, scratch, [](Index) { return false; });
-  }
-  const double cap = std::sqrt(double(nx * nx + ny * ny + nz * nz));
-  // Every voxel as if free (occupied ones read 0 here and are overwritten below), in chunks whose
-  // square roots Eigen vectorizes (a loop of std::sqrt does not, because of errno); both give the
-  // correctly rounded root.
-  parallel_ranges(n_voxels, threads, [&](Index i0, Index i1, int) {
-    constexpr Index kChunk = 256;
-    Eigen::Array<double, kChunk, 1> root;
-    for (Index c = i0; c < i1; c += kChunk) {
-      const Index len = std::min(kChunk, i1 - c);
-      for (Index j = 0; j < len; ++j) root(j) = double(out[c + j]);
-      root.head(len) = root.head(len).sqrt();
-      for (Index j = 0; j < len; ++j) {
-        const double d = out[c + j] == kInf ? cap : root(j) - 0.5;
-        out[c + j] = static_cast<float>(d) * scale;
-      }
-    }
-  });
-  // Occupied voxels: minus their depth, from the grown box.
-  if (hi[0] >= 0) {
+    // Occupied voxels: minus their depth.
     parallel_ranges(sub(1) * sub(2), threads, [&](Index r0, Index r1, int) {
       for (Index r = r0; r < r1; ++r) {
         const Index row = off[0] + nx * ((off[1] + r % sub(1)) + ny * (off[2] + r / sub(1)));

@@ -402,7 +402,8 @@ class VoxelSdf {
   }
 
   // Block (bx, by, bz) covers base samples i0 in [B b, B b + B - 1] per axis; their stencils
-  // read samples up to B b + B, clipped to the grid.
+  // read samples up to B b + B, clipped to the grid. Per (bz, by): the elementwise minimum of the
+  // (B + 1)^2 rows of the block row (contiguous, vectorized), then of B + 1 entries per bx.
   void build_block_minima(int threads) {
     const GridDims& n = geometry_.dims();
     const Index B = block_;
@@ -410,21 +411,26 @@ class VoxelSdf {
     // lower_bounds() indexes the table in int32 (a grid of GridGeometry::kMaxVoxels has far fewer blocks).
     check(block_dims_.prod() < (Index(1) << 31), "VoxelSdf: ", block_dims_.prod(), " lower-bound blocks exceed int32");
     block_min_.assign(static_cast<std::size_t>(block_dims_.prod()), 0.0f);
+    const auto t = static_cast<std::size_t>(std::max(1, threads));
+    std::vector<std::vector<float>> row_min(t, std::vector<float>(static_cast<std::size_t>(n(0))));
     // Block layers split between threads: each writes its own entries of the table.
-    detail::parallel_ranges(block_dims_(2), threads, [&](Index bz0, Index bz1, int) {
+    detail::parallel_ranges(block_dims_(2), threads, [&](Index bz0, Index bz1, int w) {
+      float* m = row_min[static_cast<std::size_t>(w)].data();
       for (Index bz = bz0; bz < bz1; ++bz)
-        for (Index by = 0; by < block_dims_(1); ++by)
+        for (Index by = 0; by < block_dims_(1); ++by) {
+          const Index z1 = std::min(n(2) - 1, B * bz + B), y1 = std::min(n(1) - 1, B * by + B);
+          std::fill(m, m + n(0), std::numeric_limits<float>::infinity());
+          for (Index k = B * bz; k <= z1; ++k)
+            for (Index j = B * by; j <= y1; ++j) {
+              const float* row = values_.data() + geometry_.index(0, j, k);
+              for (Index i = 0; i < n(0); ++i) m[i] = std::min(m[i], row[i]);
+            }
+          float* out = block_min_.data() + block_dims_(0) * (by + block_dims_(1) * bz);
           for (Index bx = 0; bx < block_dims_(0); ++bx) {
-            float m = std::numeric_limits<float>::infinity();
-            const Index z1 = std::min(n(2) - 1, B * bz + B), y1 = std::min(n(1) - 1, B * by + B);
             const Index x1 = std::min(n(0) - 1, B * bx + B);
-            for (Index k = B * bz; k <= z1; ++k)
-              for (Index j = B * by; j <= y1; ++j) {
-                const float* row = values_.data() + geometry_.index(0, j, k);
-                for (Index i = B * bx; i <= x1; ++i) m = std::min(m, row[i]);
-              }
-            block_min_[static_cast<std::size_t>(bx + block_dims_(0) * (by + block_dims_(1) * bz))] = m;
+            out[bx] = *std::min_element(m + B * bx, m + x1 + 1);
           }
+        }
     });
   }
 
