@@ -38,7 +38,7 @@ target_include_directories(motiongen INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(motiongen INTERFACE cxx_std_20)
-target_link_libraries(motiongen INTERFACE Eigen3::Eigen)
+target_link_libraries(motiongen INTERFACE Eigen3::Eigen Threads::Threads)
 set(MOTIONGEN_EXPORTED_TARGETS motiongen)
 set(MOTIONGEN_AVAILABLE_COMPONENTS "")
 

@@ -1,6 +1,8 @@
 # Finds motiongen's dependencies. Eigen is required; each optional component is skipped with a
 # message naming the Debian package unless MOTIONGEN_WITH_<X>=ON makes its absence fatal.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# The threaded field build (collision/edt.hpp) uses std::jthread: -pthread where the C library needs it.
+find_package(Threads REQUIRED)
 
 macro(motiongen_optional_component NAME FLAG DEBIAN_PACKAGE)
   if(${FLAG})
