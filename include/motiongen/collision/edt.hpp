@@ -18,12 +18,11 @@
 // splits every pass's lines into contiguous ranges, one per thread; every line is computed by
 // the same code whatever the split, so the result is the serial one bit for bit (tested). For a
 // binary image the x pass is the distance to the nearest site along the row (two sweeps, the
-// same value FH gives); lines that are all zero or all +inf are left as they are (FH would
-// return them unchanged), which makes the inside transform nearly free away from obstacles.
+// same value FH gives); the inside transform runs only over the box of occupied voxels grown by
+// one voxel; lines without a site, and y passes of slices without one, are skipped.
 #pragma once
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -72,47 +71,42 @@ void parallel_ranges(Index count, int threads, const Body& body) {
 }  // the jthreads join here
 
 /// 1-D squared transform of f (stride `stride` in `data`, n samples), in place. Samples with
-/// f = +inf are not sites (skipped, so no inf - inf arises). g (n), v (n), zn and zd (n + 1 each)
-/// are scratch. Returns false when the line is left as it was: all +0 (each sample is its own
-/// nearest site; bits compared, so -0 is transformed) or without a finite sample (+inf stays).
+/// f = +inf are not sites (skipped, so no inf - inf arises). For the parabolas of the envelope,
+/// v, fk (f), gk (f + v^2), zn and zd (the boundaries) are scratch of n (+ 1) entries. Returns
+/// false when the line has no site (it stays +inf, untouched).
 ///
 /// The envelope's boundaries are kept as fractions zn / zd (zd > 0) and compared by cross
 /// multiplication instead of FH's division: a division's latency sat on the critical path of
 /// every insertion. For integer samples (every EDT of a binary image) numerators and products are
 /// integers far below 2^53, so each comparison is exact and the result is the exact minimum.
-inline bool fh_transform_1d(float* data, Index n, Index stride, double* g, Index* v, double* zn, double* zd) {
+inline bool fh_transform_1d(float* data, Index n, Index stride, Index* v, double* fk, double* gk, double* zn,
+                            double* zd) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  bool all_zero = true, any_site = false;
-  for (Index q = 0; q < n; ++q) {
-    const float x = data[q * stride];
-    all_zero &= std::bit_cast<std::uint32_t>(x) == 0u;
-    any_site |= x != std::numeric_limits<float>::infinity();
-    g[q] = x;
-  }
-  if (all_zero || !any_site) return false;
-  // From here g(p) = f(p) + p^2: parabola p meets parabola r < p at s = (g(p) - g(r)) / 2(p - r).
+  // Parabola q meets parabola r < q at s = (g(q) - g(r)) / 2(q - r), g(p) = f(p) + p^2.
   Index k = -1;  // index of the rightmost parabola of the envelope
   for (Index q = 0; q < n; ++q) {
-    if (g[q] == kInf) continue;
-    g[q] += double(q) * double(q);
+    const float x = data[q * stride];
+    if (x == std::numeric_limits<float>::infinity()) continue;
+    const double fq = x, gq = fq + double(q) * double(q);
     if (k < 0) {
       k = 0;
-      v[0] = q;
+      v[0] = q, fk[0] = fq, gk[0] = gq;
       zn[0] = -kInf, zd[0] = 1;
       zn[1] = kInf, zd[1] = 1;
       continue;
     }
     // Intersection with the rightmost parabola; pop those that the new one hides (s <= z[k]).
-    double num = g[q] - g[v[k]], den = 2.0 * double(q - v[k]);
+    double num = gq - gk[k], den = 2.0 * double(q - v[k]);
     while (num * zd[k] <= zn[k] * den) {
       --k;
-      num = g[q] - g[v[k]], den = 2.0 * double(q - v[k]);
+      num = gq - gk[k], den = 2.0 * double(q - v[k]);
     }
     ++k;
-    v[k] = q;
+    v[k] = q, fk[k] = fq, gk[k] = gq;
     zn[k] = num, zd[k] = den;
     zn[k + 1] = kInf, zd[k + 1] = 1;
   }
+  if (k < 0) return false;
   // Read the envelope off segment by segment: parabola j serves the q with z[j] <= q <= z[j + 1]
   // (FH's reading; a tie goes to the left one), i.e. up to floor(z[j + 1]). For integer samples
   // the quotient's floor is exact (the fraction is at least 1 / zd away from the next integer).
@@ -121,7 +115,7 @@ inline bool fh_transform_1d(float* data, Index n, Index stride, double* g, Index
   for (Index j = 0; j <= k && q < n; ++j) {
     const double last = j == k ? double(n) : std::floor(zn[j + 1] / zd[j + 1]) + 1;
     const Index end = static_cast<Index>(std::clamp(last, 0.0, double(n)));  // clamped before the cast
-    const double vj = double(v[j]), fv = g[v[j]] - vj * vj;
+    const double vj = double(v[j]), fv = fk[j];
     for (; q < end; ++q) {
       const double dq = double(q) - vj;
       data[q * stride] = static_cast<float>(dq * dq + fv);
@@ -138,12 +132,13 @@ inline constexpr Index kTileLines = 16;
 /// Scratch of one thread: the 1-D transform's buffers for lines up to n samples, and a tile.
 struct LineScratch {
   explicit LineScratch(Index n)
-      : g(static_cast<std::size_t>(n)),
+      : fk(static_cast<std::size_t>(n)),
+        gk(static_cast<std::size_t>(n)),
         zn(static_cast<std::size_t>(n + 1)),
         zd(static_cast<std::size_t>(n + 1)),
         v(static_cast<std::size_t>(n)),
         tile(static_cast<std::size_t>(n * kTileLines)) {}
-  std::vector<double> g, zn, zd;
+  std::vector<double> fk, gk, zn, zd;
   std::vector<Index> v;
   std::vector<float> tile;
 };
@@ -160,9 +155,9 @@ struct NoFinish {
 
 /// The 1-D transform of every line along y (axis 1) or z (axis 2), on `threads` threads: the
 /// outer index (z for y lines, y for z lines) split into contiguous ranges; `skip_outer(o)` true
-/// says that outer slice holds no site and is left as it is. `finish(line, n)`, when active, maps
-/// every transformed line (contiguous in the tile) to its final values before they are written
-/// back, while the tile is in cache.
+/// says that outer slice holds no site and is left as it is. `finish(samples, count)`, when
+/// active, maps every sample of a transformed tile to its final value before the tile is written
+/// back, while it is in cache.
 template <class Skip, class Finish = NoFinish>
 void transform_axis(float* f, const GridDims& dims, int axis, int threads, std::vector<LineScratch>& scratch,
                     const Skip& skip_outer, const Finish& finish = {}) {
@@ -176,17 +171,16 @@ void transform_axis(float* f, const GridDims& dims, int axis, int threads, std::
       float* base = f + o * outer_stride;
       for (Index x0 = 0; x0 < nx; x0 += kTileLines) {
         const Index lines = std::min(kTileLines, nx - x0);
+        // The tile keeps the grid's order (sample q of line l at q * lines + l), so that gathering
+        // and scattering are contiguous copies; its n * lines floats stay in L1.
         float* tile = s.tile.data();
-        for (Index q = 0; q < n; ++q)  // gather: line l of the tile is contiguous
-          for (Index l = 0; l < lines; ++l) tile[l * n + q] = base[x0 + l + q * stride];
+        for (Index q = 0; q < n; ++q) std::copy_n(base + x0 + q * stride, lines, tile + q * lines);
         bool changed = Finish::kActive;
-        for (Index l = 0; l < lines; ++l) {
-          changed |= fh_transform_1d(tile + l * n, n, 1, s.g.data(), s.v.data(), s.zn.data(), s.zd.data());
-          if constexpr (Finish::kActive) finish(tile + l * n, n);
-        }
+        for (Index l = 0; l < lines; ++l)
+          changed |= fh_transform_1d(tile + l, n, lines, s.v.data(), s.fk.data(), s.gk.data(), s.zn.data(), s.zd.data());
+        if constexpr (Finish::kActive) finish(tile, n * lines);
         if (!changed) continue;
-        for (Index q = 0; q < n; ++q)  // scatter in the gather's order (unchanged lines write what they read)
-          for (Index l = 0; l < lines; ++l) base[x0 + l + q * stride] = tile[l * n + q];
+        for (Index q = 0; q < n; ++q) std::copy_n(tile + q * lines, lines, base + x0 + q * stride);
       }
     }
   });
@@ -199,17 +193,15 @@ struct FreeValues {
   static constexpr bool kActive = true;
   double cap;
   float scale;
-  void operator()(float* line, Index n) const {
+  void operator()(float* samples, Index count) const {
     constexpr Index kChunk = 64;
-    Eigen::Array<double, kChunk, 1> root;
-    for (Index c = 0; c < n; c += kChunk) {
-      const Index len = std::min(kChunk, n - c);
-      for (Index j = 0; j < len; ++j) root(j) = double(line[c + j]);
-      root.head(len) = root.head(len).sqrt();
-      for (Index j = 0; j < len; ++j) {
-        const double d = line[c + j] == std::numeric_limits<float>::infinity() ? cap : root(j) - 0.5;
-        line[c + j] = static_cast<float>(d) * scale;
-      }
+    Eigen::Array<double, kChunk, 1> d;
+    for (Index c = 0; c < count; c += kChunk) {
+      const Index len = std::min(kChunk, count - c);
+      Eigen::Map<Eigen::ArrayXf> x(samples + c, len);
+      d.head(len) = x.cast<double>().sqrt() - 0.5;
+      d.head(len) = (x == std::numeric_limits<float>::infinity()).select(cap, d.head(len));
+      x = d.head(len).cast<float>() * scale;
     }
   }
 };
@@ -336,7 +328,7 @@ inline void squared_distance_transform(std::vector<float>& f, const GridDims& di
   detail::parallel_ranges(dims(1) * dims(2), options.threads, [&](Index r0, Index r1, int w) {  // along x
     detail::LineScratch& s = scratch[static_cast<std::size_t>(w)];
     for (Index r = r0; r < r1; ++r)
-      detail::fh_transform_1d(f.data() + nx * r, nx, 1, s.g.data(), s.v.data(), s.zn.data(), s.zd.data());
+      detail::fh_transform_1d(f.data() + nx * r, nx, 1, s.v.data(), s.fk.data(), s.gk.data(), s.zn.data(), s.zd.data());
   });
   detail::transform_axis(f.data(), dims, 1, options.threads, scratch, [](Index) { return false; });
   detail::transform_axis(f.data(), dims, 2, options.threads, scratch, [](Index) { return false; });
