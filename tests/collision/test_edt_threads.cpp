@@ -206,7 +206,7 @@ TEST(EdtThreads, EnvironmentFieldIsTheSameOnAnyThreadCountAndRecordsIt) {
   EXPECT_EQ(coarse.stats().voxels, 40 * 30 * 25);
 }
 
-TEST(EdtThreads, RejectsThreadCountsBelowOne) {
+TEST(EdtThreads, RejectsThreadCountsOutsideOneTo256) {
   const GridDims n(3, 3, 3);
   std::vector<float> f(27, 0.0f);
   const std::vector<std::uint8_t> occ(27, 0);
@@ -223,6 +223,8 @@ TEST(EdtThreads, RejectsThreadCountsBelowOne) {
     EXPECT_THAT(error_message([&] { (void)build_environment_field(scene, FieldBuildOptions{t}); }),
                 AllOf(HasSubstr("scene 'two_boxes': build_environment_field: options"), HasSubstr(got)));
   }
+  EXPECT_THAT(error_message([&] { (void)signed_distance_transform(occ, n, FieldBuildOptions{257}); }),
+              HasSubstr("signed_distance_transform: options: FieldBuildOptions::threads must be <= 256, got 257"));
 }
 
 }  // namespace

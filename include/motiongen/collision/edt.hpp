@@ -42,13 +42,17 @@ using GridDims = Eigen::Array<Index, 3, 1>;
 /// How a distance field is built. threads: how many threads run each EDT pass (and the
 /// lower-bound table); 1 runs everything on the calling thread. Any count gives the same field.
 struct FieldBuildOptions {
+  /// Most threads a build accepts: a larger count is a mistake (each pass starts its threads).
+  static constexpr int kMaxThreads = 256;
   int threads = 1;
 };
 
-/// Throws a motiongen::Error naming `where` (streamed parts) unless threads >= 1.
+/// Throws a motiongen::Error naming `where` (streamed parts) unless 1 <= threads <= kMaxThreads.
 template <class... Where>
 void check_build_options(const FieldBuildOptions& options, const Where&... where) {
   check(options.threads >= 1, where..., ": FieldBuildOptions::threads must be >= 1, got ", options.threads);
+  check(options.threads <= FieldBuildOptions::kMaxThreads, where..., ": FieldBuildOptions::threads must be <= ",
+        FieldBuildOptions::kMaxThreads, ", got ", options.threads);
 }
 
 namespace detail {
