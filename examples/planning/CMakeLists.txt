@@ -17,9 +17,19 @@ if(NOT OMPL_FOUND)
                  "libboost-serialization-dev libboost-filesystem-dev libboost-system-dev)")
   return()
 endif()
-add_library(motiongen_example_ompl INTERFACE)
+# The OMPL call in its own shared library, built without -march=native like libompl (SSE2) and
+# with hidden inline symbols: OMPL's inline Eigen code then allocates with the library's alignment,
+# not with the AVX-512 alignment of the rest of the example (ompl_baseline.hpp).
+add_library(motiongen_example_ompl SHARED ompl_baseline.cpp)
+set_target_properties(motiongen_example_ompl PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # SYSTEM: OMPL's and Boost's headers are not held to the project's -Werror.
-target_include_directories(motiongen_example_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(motiongen_example_ompl INTERFACE ${OMPL_LIBRARIES})
+target_include_directories(motiongen_example_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_include_directories(motiongen_example_ompl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(motiongen_example_ompl PRIVATE motiongen_portable_options ${OMPL_LIBRARIES} PUBLIC motiongen)
 motiongen_add_example(ompl_shelf_check SOURCES ompl_shelf_check.cpp
                       LIBS motiongen_urdf motiongen_scene motiongen_fcl motiongen_example_ompl)
+motiongen_add_example(centauro_shelf SOURCES centauro_shelf.cpp SMOKE_ARGS --two-threads 0
+                      LIBS motiongen_urdf motiongen_scene motiongen_fcl motiongen_example_ompl)
+# The examples' own Eigen instantiations stay hidden, so the dynamic linker cannot bind libompl's
+# calls to them (AVX-512 alignment) instead of libompl's own (SSE2).
+set_target_properties(centauro_shelf ompl_shelf_check PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -5,7 +5,7 @@
 //
 // Procedure, per configuration and arm (left hand in the y > 0 column), deterministic in --seed:
 //   1. A tool-point box and an approach cone: Neutral x 0.30-0.45 m, |y| 0.15-0.35 m, z -0.15 to
-//      0.25 m, fingers within 60 deg of +x; Bottom/Top 15-25 cm behind the shelf's front face, |y|
+//      0.25 m, fingers within 60 deg of +x; Bottom/Top 8-14 cm behind the shelf's front face, |y|
 //      0.14-0.30 m (cell centre 0.22), z within 6 cm of the cell centre (0.13 / 0.57 m), fingers
 //      (the hand's -z axis) within 20 deg of +x (into the cell).
 //   2. solve_ik (Levenberg-Marquardt, chain torso_2 -> *_hand_tcp) to random points of the box
@@ -69,8 +69,8 @@ ToolRegion tool_region(Kind kind, double front_x, int side /* +1 left, -1 right 
   } else {
     const double zc = kind == Kind::kBottom ? 0.13 : 0.57;  // cell centres (examples/scenes/README.md)
     const auto [y0, y1] = ys(0.14, 0.30);
-    r.lo = Vector3d(front_x + 0.15, y0, zc - 0.06);
-    r.hi = Vector3d(front_x + 0.25, y1, zc + 0.06);
+    r.lo = Vector3d(front_x + 0.08, y0, zc - 0.06);
+    r.hi = Vector3d(front_x + 0.14, y1, zc + 0.06);
     r.max_angle = 20 * deg;
   }
   return r;

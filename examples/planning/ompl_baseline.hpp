@@ -24,6 +24,12 @@
 // seed 0 is ignored by OMPL, so 0 here means "do not seed" (OMPL's own time-based seed); and the
 // planner's run still depends on wall-clock time through the time limit and, for hard problems,
 // on how many samples fit in it. RNGs are not thread-safe to seed: one ompl_plan at a time.
+//
+// The OMPL call lives in its own shared library (ompl_baseline.cpp, built without -march=native,
+// inline symbols hidden; CMakeLists.txt): libompl is built for SSE2, and Eigen memory that OMPL's
+// inline code allocates with AVX-512's 64-byte alignment but the library frees (its projection
+// matrices) corrupts the heap; inline Eigen functions would otherwise be merged across the binary.
+// Only doubles and std types cross into that library.
 #pragma once
 
 #include <cmath>
@@ -35,13 +41,8 @@
 #include <utility>
 
 #include <Eigen/Core>
-#include <ompl/base/ScopedState.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/kpiece/KPIECE1.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
+#include <functional>
+#include <vector>
 
 namespace motiongen::examples {
 
@@ -117,8 +118,24 @@ inline std::string ompl_input_problem(const Eigen::VectorXd& lower, const Eigen:
 
 }  // namespace detail
 
-/// OMPL's console off (every message; OMPL reports failures through return values here).
-inline void silence_ompl() { ompl::msg::noOutputHandler(); }
+namespace detail {
+
+/// What ompl_baseline.cpp returns: the path as dof-major doubles (waypoint k at k·dof).
+struct OmplRaw {
+  bool success = false;
+  std::string reason;
+  double plan_time_s = 0, simplify_time_s = 0;
+  std::vector<double> path;
+};
+
+/// The OMPL call itself (ompl_baseline.cpp). Inputs were checked by ompl_plan.
+__attribute__((visibility("default"))) OmplRaw ompl_plan_raw(const std::vector<double>& lower, const std::vector<double>& upper,
+                      const std::vector<double>& start, const std::vector<double>& goal,
+                      const std::function<bool(const double*)>& is_valid, const OmplSettings& settings);
+
+inline std::vector<double> to_std(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+}  // namespace detail
 
 /// Plans from `start` to `goal` inside [lower, upper] with OMPL (settings.planner), the states
 /// judged by `is_valid(q)` (bool(const Eigen::VectorXd&)), and returns the (simplified) path. Bad
@@ -127,80 +144,26 @@ inline void silence_ompl() { ompl::msg::noOutputHandler(); }
 template <class Valid>
 OmplResult ompl_plan(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, const Eigen::VectorXd& start,
                      const Eigen::VectorXd& goal, Valid&& is_valid, const OmplSettings& settings) {
-  namespace ob = ompl::base;
-  namespace og = ompl::geometric;
   OmplResult r;
   r.reason = detail::ompl_input_problem(lower, upper, start, goal, settings);
   if (!r.reason.empty()) return r;
-  const auto n = static_cast<unsigned int>(lower.size());
-  try {
-    if (!is_valid(start) || !is_valid(goal)) {
-      r.reason = std::string("ompl_plan: the ") + (is_valid(start) ? "goal" : "start") + " configuration is not valid";
-      return r;
-    }
-    silence_ompl();
-    // Before any RNG of this attempt exists (file comment).
-    if (settings.seed != 0) ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(settings.seed));
-
-    auto space = std::make_shared<ob::RealVectorStateSpace>(n);
-    ob::RealVectorBounds bounds(n);
-    for (unsigned int i = 0; i < n; ++i) {
-      bounds.setLow(i, lower(i));
-      bounds.setHigh(i, upper(i));
-    }
-    space->setBounds(bounds);
-    og::SimpleSetup ss(space);
-    Eigen::VectorXd q(n);  // reused: OMPL calls the checker from this thread only
-    ss.setStateValidityChecker([&](const ob::State* state) {
-      const auto* v = state->as<ob::RealVectorStateSpace::StateType>();
-      for (unsigned int i = 0; i < n; ++i) q(i) = v->values[i];
-      return static_cast<bool>(is_valid(static_cast<const Eigen::VectorXd&>(q)));
-    });
-    ss.getSpaceInformation()->setStateValidityCheckingResolution(settings.motion_check_resolution);
-
-    if (settings.planner == "RRTConnect") {
-      auto p = std::make_shared<og::RRTConnect>(ss.getSpaceInformation());
-      p->setRange(settings.range);
-      ss.setPlanner(p);
-    } else {
-      auto p = std::make_shared<og::KPIECE1>(ss.getSpaceInformation());
-      p->setRange(settings.range);
-      p->setGoalBias(settings.goal_bias);
-      p->setBorderFraction(settings.border_fraction);
-      p->setFailedExpansionCellScoreFactor(settings.failed_expansion_score_factor);
-      p->setMinValidPathFraction(settings.min_valid_path_fraction);
-      ss.setPlanner(p);
-    }
-    ob::ScopedState<ob::RealVectorStateSpace> s(space), g(space);
-    for (unsigned int i = 0; i < n; ++i) {
-      s[i] = start(i);
-      g[i] = goal(i);
-    }
-    ss.setStartAndGoalStates(s, g);
-
-    const ob::PlannerStatus status = ss.solve(settings.time_limit_s);
-    r.plan_time_s = ss.getLastPlanComputationTime();
-    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-      r.reason = std::string("ompl_plan: ") + settings.planner + ": " + status.asString() + " after " +
-                 std::to_string(r.plan_time_s) + " s";
-      return r;
-    }
-    if (settings.simplify) {
-      ss.simplifySolution();
-      r.simplify_time_s = ss.getLastSimplificationTime();
-    }
-    const og::PathGeometric& path = ss.getSolutionPath();
-    r.path.resize(n, static_cast<Eigen::Index>(path.getStateCount()));
-    for (std::size_t k = 0; k < path.getStateCount(); ++k) {
-      const auto* v = path.getState(k)->as<ob::RealVectorStateSpace::StateType>();
-      for (unsigned int i = 0; i < n; ++i) r.path(i, static_cast<Eigen::Index>(k)) = v->values[i];
-    }
-    r.success = true;
-  } catch (const std::exception& e) {
-    r.success = false;
-    r.path.resize(0, 0);
-    r.reason = std::string("ompl_plan: ") + e.what();
+  if (!is_valid(start) || !is_valid(goal)) {
+    r.reason = std::string("ompl_plan: the ") + (is_valid(start) ? "goal" : "start") + " configuration is not valid";
+    return r;
   }
+  const Eigen::Index n = lower.size();
+  Eigen::VectorXd q(n);  // reused: OMPL calls the checker from this thread only
+  const std::function<bool(const double*)> check = [&](const double* x) {
+    for (Eigen::Index i = 0; i < n; ++i) q(i) = x[i];
+    return static_cast<bool>(is_valid(static_cast<const Eigen::VectorXd&>(q)));
+  };
+  detail::OmplRaw raw = detail::ompl_plan_raw(detail::to_std(lower), detail::to_std(upper), detail::to_std(start),
+                                              detail::to_std(goal), check, settings);
+  r.success = raw.success;
+  r.reason = std::move(raw.reason);
+  r.plan_time_s = raw.plan_time_s;
+  r.simplify_time_s = raw.simplify_time_s;
+  if (r.success) r.path = Eigen::Map<const Eigen::MatrixXd>(raw.path.data(), n, static_cast<Eigen::Index>(raw.path.size()) / n);
   return r;
 }
 

@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
     if (attempts <= 0) attempts = opt.pick(5, 2, 1);
     const double kDelta = 0.01;  // sphere travel between exact checks (m)
     const double kEnvRoom = 0.01, kSelfRoom = 0.005;  // room around start and goal (m), see below
-    examples::silence_ompl();
+    // (ompl_plan silences OMPL itself)
 
     struct Problem {
       std::string shelf, goal;

@@ -133,10 +133,11 @@ def main():
     if len(sys.argv) != 2:
         raise SystemExit(__doc__)
     out = Path(sys.argv[1])
-    ok = paths_figure(out)
-    ok = history_figure(out) and ok
-    if not ok:
-        raise SystemExit("centauro_shelf wrote no paths or no cost history to plot")
+    # A run whose attempts all failed has no paths to draw; the cost history is always there.
+    drew_paths = paths_figure(out)
+    drew_history = history_figure(out)
+    if not (drew_paths or drew_history):
+        raise SystemExit("centauro_shelf wrote no paths and no cost history to plot")
 
 
 if __name__ == "__main__":

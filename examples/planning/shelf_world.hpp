@@ -74,6 +74,9 @@ class ShelfWorld {
   const collision::SphereRobot<double>& robot() const { return robot_; }
   const collision::EnvironmentField<double>& environment() const { return env_; }
   const std::vector<std::uint8_t>& static_mask() const { return mask_; }
+  const collision::StaticBodyField<double>& static_body() const { return body_; }
+  const collision::SelfCollisionPairs<double>& self_pairs() const { return self_; }
+  const collision::AllowedCollisionMatrix& acm() const { return acm_; }
 
   /// The planners' verdict: the collision report with the scene's padding and margins finds no
   /// penetration in any part and no sphere outside the region.
@@ -184,6 +187,11 @@ class ShelfWorld {
                                                     const collision::SphereRobot<double>& robot, double padding) {
     auto acm = collision::AllowedCollisionMatrix::adjacent_and_rigid(model);
     acm.allow_overlapping_at(robot, model.neutral_configuration(), padding);
+    // Each arm's links 2 and 4 (two joints apart, around the elbow): their padded spheres overlap
+    // in 46 % of uniformly sampled configurations and the unpadded ones by up to 2.5 mm, so the
+    // sphere model cannot tell a real contact there; MoveIt's setup would mark the pair as
+    // colliding by default. Allowed, as the links 3 and 5 pair already is.
+    for (const char* arm : {"arm1_", "arm2_"}) acm.allow(model, std::string(arm) + "2", std::string(arm) + "4");
     return acm;
   }
 

@@ -96,6 +96,14 @@ TEST(StompMatrices, HandComputedForThreeKeyframes) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(m.M.col(c).maxCoeff(), 1.0 / 3.0, 1e-12);
   // M is R⁻¹ with columns scaled: each column parallel to R⁻¹'s.
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(m.M.col(c).normalized().dot(m.R_inv.col(c).normalized()), 1.0, 1e-12);
+  // Fixed ends (accelerations at the keyframes only): the corners lose the boundary row's 1.
+  const StompMatrices f(3, NoiseBoundary::kFixedEnds);
+  R << 5, -4, 1, -4, 6, -4, 1, -4, 5;
+  EXPECT_LT((f.R - R).cwiseAbs().maxCoeff(), 1e-12);
+  // The first keyframe's relative noise for N = 10, as the enum's comment states.
+  const StompMatrices rest10(10, NoiseBoundary::kAtRest), fixed10(10, NoiseBoundary::kFixedEnds);
+  EXPECT_NEAR(std::sqrt(rest10.covariance(0, 0)), 0.28, 0.01);
+  EXPECT_NEAR(std::sqrt(fixed10.covariance(0, 0)), 0.34, 0.01);
 }
 
 TEST(StompUpdate, ProbabilitiesAndWeightedNoiseByHand) {
@@ -158,7 +166,7 @@ TEST(Stomp, OneIterationMatchesTheHandComputedUpdate) {
   ASSERT_EQ(r.iterations, 1);
   ASSERT_FALSE(r.feasible);
 
-  const StompMatrices m(2);
+  const StompMatrices m(2, o.noise_boundary);
   const Rng master(11);
   MatrixXd eps(3, 2), costs(3, 2);
   VectorXd e_extra(3), totals(3);

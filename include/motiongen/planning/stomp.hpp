@@ -82,6 +82,17 @@ concept ProjectingStompProblem =
       { p.project(Q, extra) } -> std::convertible_to<Index>;
     };
 
+/// How the finite-difference matrix A of the noise treats the fixed start and goal.
+enum class NoiseBoundary {
+  // A is (N + 2) × N: also the accelerations at the start and goal with the robot at rest before
+  // and after (the control cost's form). For N = 10 the first keyframe's noise has 0.28 of the
+  // largest standard deviation.
+  kAtRest,
+  // A is N × N: accelerations at the N keyframes only, the start and goal held fixed. For N = 10
+  // the first keyframe's noise has 0.34 of the largest standard deviation.
+  kFixedEnds,
+};
+
 struct StompOptions {
   int keyframes = 10;          // N optimized keyframes between the fixed start and goal (STOMP-New: 10)
   int rollouts = 10;           // K new noisy rollouts per iteration
@@ -98,6 +109,7 @@ struct StompOptions {
   double h = 10;               // sensitivity of the probabilities (Kalakrishnan: 10)
   double control_cost_weight = 1.0;  // w_c of S_k,i; fixed for the run
   bool smooth_update = true;   // apply M to the update
+  NoiseBoundary noise_boundary = NoiseBoundary::kAtRest;
   // Convergence: in the last phase, with a feasible mean, stop when the best total cost has not
   // fallen by more than convergence_tolerance (relative) over convergence_window iterations.
   int convergence_window = 10;
@@ -137,20 +149,30 @@ struct StompResult {
   std::vector<char> feasible_history;
 };
 
-/// The fixed matrices of STOMP for N keyframes: A ((N + 2) × N), R = AᵀA, the normalized noise
-/// covariance R̂⁻¹ and its Cholesky factor L (R̂⁻¹ = L Lᵀ), and the smoothing matrix M.
+/// The fixed matrices of STOMP for N keyframes: A, R = AᵀA, the normalized noise covariance
+/// R̂⁻¹ and its Cholesky factor L (R̂⁻¹ = L Lᵀ), and the smoothing matrix M.
 struct StompMatrices {
   Eigen::MatrixXd A, R, R_inv, covariance, L, M;
 
-  explicit StompMatrices(int n) {
+  explicit StompMatrices(int n, NoiseBoundary boundary = NoiseBoundary::kAtRest) {
     check(n >= 1, "StompMatrices: the keyframe count must be at least 1, got ", n);
-    // Row r is the acceleration at padded point r − 1 of [x_-1, x_0 = start, θ_1..θ_N, goal, x_N+2]
-    // with x_-1 = start and x_N+2 = goal (at rest before and after): column c enters rows c..c+2.
-    A = Eigen::MatrixXd::Zero(n + 2, n);
-    for (int c = 0; c < n; ++c) {
-      A(c, c) = 1;
-      A(c + 1, c) = -2;
-      A(c + 2, c) = 1;
+    if (boundary == NoiseBoundary::kAtRest) {
+      // Row r is the acceleration at padded point r − 1 of [x_-1, x_0 = start, θ_1..θ_N, goal, x_N+2]
+      // with x_-1 = start and x_N+2 = goal (at rest before and after): column c enters rows c..c+2.
+      A = Eigen::MatrixXd::Zero(n + 2, n);
+      for (int c = 0; c < n; ++c) {
+        A(c, c) = 1;
+        A(c + 1, c) = -2;
+        A(c + 2, c) = 1;
+      }
+    } else {
+      // Row r is the acceleration at keyframe r + 1: θ_r − 2θ_r+1 + θ_r+2 with θ_0, θ_N+1 fixed.
+      A = Eigen::MatrixXd::Zero(n, n);
+      for (int r = 0; r < n; ++r) {
+        A(r, r) = -2;
+        if (r > 0) A(r, r - 1) = 1;
+        if (r + 1 < n) A(r, r + 1) = 1;
+      }
     }
     R = A.transpose() * A;
     R_inv = R.llt().solve(Eigen::MatrixXd::Identity(n, n));
@@ -292,7 +314,7 @@ StompResult stomp(const P& problem, const Eigen::MatrixXd& initial, const Eigen:
             (initial.col(N + 1) - goal).cwiseAbs().maxCoeff() <= 1e-12,
         "stomp: initial's first and last columns must be the problem's start and goal");
 
-  const StompMatrices mats(N);
+  const StompMatrices mats(N, o.noise_boundary);
   const Eigen::VectorXd sigma0 = o.noise_stddev.size() == 1 ? Eigen::VectorXd::Constant(D, o.noise_stddev(0))
                                                              : Eigen::VectorXd(o.noise_stddev);
   const Eigen::VectorXd extra_sigma0 =
