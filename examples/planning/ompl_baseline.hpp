@@ -18,8 +18,9 @@
 // generator, and the RNGs constructed after it (the state sampler, the planner's own RNG, the
 // simplifier's, KPIECE's random projection) then draw a sequence determined by s. ompl_plan builds
 // a fresh SimpleSetup and planner per call and calls setSeed(settings.seed) first, so a call with
-// the same seed and inputs makes the same draws in any order within one process (checked by
-// ompl_shelf_check). Caveats: OMPL logs "Random number generation already started" when setSeed
+// the same seed and inputs makes the same draws in any order within one process (checked on a
+// 14-D toy problem: seeds 7, 8, 7 gave identical first and third paths for both planners, 8 a
+// different one; ompl_shelf_check re-plans its first success with its seed). Caveats: OMPL logs "Random number generation already started" when setSeed
 // follows the first RNG (harmless for fresh instances, so ompl_plan silences OMPL's console);
 // seed 0 is ignored by OMPL, so 0 here means "do not seed" (OMPL's own time-based seed); and the
 // planner's run still depends on wall-clock time through the time limit and, for hard problems,
