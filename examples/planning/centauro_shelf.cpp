@@ -252,7 +252,10 @@ struct Settings {
   int keyframes = 10, rollouts = 10, reuse = 5, max_iterations = 1000;
   double time_limit_s = 60, noise = 0.5, decay = 0.99, control_weight = 0.1;
   double check_delta = 0.02, validation_delta = 0.005;
-  bool cartesian_initial = false;
+  bool cartesian_initial = true;
+  // Stop at the first trajectory feasible under every cost (the runtime the tables compare with
+  // OMPL's time to a first path), or run on until the cost converges or the time limit.
+  bool stop_at_first_feasible = true;
   double ompl_time_limit_s = 60;
 };
 
@@ -283,6 +286,7 @@ mp::PlanResult plan_stomp(ex::ShelfWorld& world, const kinematics::Model<double>
   po.stomp.noise_decay = st.decay;
   po.stomp.control_cost_weight = st.control_weight;
   po.stomp.seed = seed;
+  po.stomp.stop_at_first_feasible = st.stop_at_first_feasible;
   po.stomp.threads = threads;
   po.validation.delta = st.validation_delta;
   auto checker = world.exact_checker();
@@ -355,7 +359,8 @@ int main(int argc, char** argv) {
          {"time-limit", "seconds per attempt (0: mode default: 60 full, 10 quick, 2 smoke)", "0"},
          {"methods", "comma-separated subset of Ours,Ours-OV,RRTConnect,KPIECE", "Ours,Ours-OV,RRTConnect,KPIECE"},
          {"two-threads", "also time every STOMP attempt on 2 threads (same result, by determinism): 1 or 0", "1"},
-         {"initial", "STOMP's initial trajectory: joint (straight line in joint space) or cartesian (tool points on lines, IK)", "joint"},
+         {"initial", "STOMP's initial trajectory: joint (straight line in joint space) or cartesian (tool points on lines, IK)", "cartesian"},
+         {"stop", "STOMP's stop: first-feasible (the first trajectory feasible under every cost) or converged", "first-feasible"},
          {"noise", "STOMP's noise standard deviation (rad)", "0.5"},
          {"check-delta", "largest sphere travel between the planner's uncertified checks (m)", "0.02"},
          {"problems", "number of the six problems to run (0: all)", "0"}});
@@ -374,6 +379,9 @@ int main(int argc, char** argv) {
     st.cartesian_initial = opt.extra.at("initial") == "cartesian";
     check(st.cartesian_initial || opt.extra.at("initial") == "joint", "--initial: joint or cartesian, got '",
           opt.extra.at("initial"), "'");
+    st.stop_at_first_feasible = opt.extra.at("stop") == "first-feasible";
+    check(st.stop_at_first_feasible || opt.extra.at("stop") == "converged", "--stop: first-feasible or converged, got '",
+          opt.extra.at("stop"), "'");
     st.noise = std::stod(opt.extra.at("noise"));
     st.check_delta = std::stod(opt.extra.at("check-delta"));
     const int n_problems = std::stoi(opt.extra.at("problems"));
@@ -583,7 +591,7 @@ int main(int argc, char** argv) {
     csv << "task,problem,method,attempt,field,success,runtime_s,runtime_without_field_s,runtime_2threads_s,joint_path_rad,"
            "eef_left_cm,eef_right_cm,iterations,duration_s,failure\n";
     for (const auto& a : all)
-      csv << a.task << "," << a.problem << "," << a.method << "," << a.attempt << "," << a.field << "," << a.success << ","
+      csv << a.task << "," << a.problem << "," << a.method << "," << a.attempt << ",\"" << a.field << "\"," << a.success << ","
           << a.runtime_s << "," << a.runtime_without_field_s << "," << a.runtime_2threads_s << "," << a.joint_path << ","
           << a.eef_left << "," << a.eef_right << "," << a.iterations << "," << a.duration << ",\"" << a.failure << "\"\n";
     summary["mode"] = to_string(opt.mode);

@@ -11,9 +11,11 @@
 //   2. solve_ik (Levenberg-Marquardt, chain torso_2 -> *_hand_tcp) to random points of the box
 //      with the fingers tilted within 3/4 of the cone and a random roll about them, from random
 //      in-limit seeds: the arm's redundancy (elbow placement) comes out different from each seed.
-//   3. The arm's score: the smallest slack of its spheres in the collision report (environment
-//      clearance minus 5 cm, static-body clearance minus 1 cm, both with 1 cm padding) and the
-//      self-collision clearance. The best IK answers are refined by a seeded random hill climb in
+//   3. The arm's slack: the smallest slack of its spheres in the collision report (environment
+//      clearance minus the scene's margin, 2 cm, static-body clearance minus 1 cm, both with 1 cm
+//      padding) and the self-collision clearance. The score is that slack capped at 3 cm, less
+//      1 cm per radian of the arm's joint distance from a reference (the model's neutral joints
+//      for Neutral, the Neutral found for Bottom and Top), so start and goal share an IK branch. The best IK answers are refined by a seeded random hill climb in
 //      the arm's 7 joints that keeps the tool point in its box and cone and the joints in limits,
 //      accepting a step that does not lower the score (step size adapted to the acceptance).
 //   4. Left, right, then left again (self-collision couples the arms); Neutral is scored as the
@@ -115,10 +117,8 @@ double arm_score(examples::ShelfWorld& w, const Arm& arm, const ToolRegion& regi
     if (w.static_mask()[static_cast<std::size_t>(i)])
       body = std::min(body, r[1].distance(i) - radii(i) - pad - w.scene().static_body_margin);
   }
-  // The smallest slack of all. Deep in a cell the 5 cm environment margin and the padded
-  // upper-arm/elbow spheres (links 2 and 4, whose padded spheres overlap in about half of the
-  // joint space) compete; satisfying the self check first (tried) costs 2-7 cm of environment
-  // clearance in the top cells, so both share the shortfall instead.
+  // The smallest slack of all: deep in a cell the environment margin and the padded upper-arm /
+  // elbow spheres compete, so both share the shortfall rather than one being satisfied first.
   return std::min({self, env, body});
 }
 
@@ -130,11 +130,27 @@ struct Search {
   int ik_seeds, climb_steps;
   mutable int ik_converged = 0;  // of the last improve()
 
-  double score(const Arm& arm, int side, const VectorXd& q) const {
+  // The search's objective: the smallest slack, capped at `enough_slack`, less `distance_weight`
+  // per radian of the arm's joint distance from `reference` (step 3): among configurations with
+  // enough clearance, the one nearest the reference, so start and goal lie on one IK branch.
+  VectorXd reference;
+  double enough_slack = 0.015, distance_weight = 0.01;
+
+  double slack(const Arm& arm, int side, const VectorXd& q) const {
     double s = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < worlds.size(); ++k)
       s = std::min(s, arm_score(*worlds[k], arm, tool_region(kind, fronts[k], side), q));
     return s;
+  }
+  double distance(const Arm& arm, const VectorXd& q) const {
+    double d2 = 0;
+    for (int j : arm.chain.q_indices) d2 += (q(j) - reference(j)) * (q(j) - reference(j));
+    return std::sqrt(d2);
+  }
+  double score(const Arm& arm, int side, const VectorXd& q) const {
+    const double s = slack(arm, side, q);
+    if (s < -1) return s;  // the tool is outside its region: walk into it first
+    return std::min(s, enough_slack) - distance_weight * distance(arm, q);
   }
 
   // Improves the arm's joints in q (steps 2-3); returns the score reached.
@@ -196,7 +212,7 @@ struct Search {
               [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
     climb(cands.front(), climb_steps);
     q = cands.front().q;
-    return cands.front().score;
+    return slack(arm, side, q);
   }
 };
 
@@ -222,7 +238,7 @@ int main(int argc, char** argv) {
     const auto model = examples::centauro_planning_model();
     examples::ShelfWorld easy(model, examples::shelf_scene_file("shelf_easy"));
     examples::ShelfWorld hard(model, examples::shelf_scene_file("shelf_hard"));
-    const double front_easy = 0.65, front_hard = 0.55;  // examples/scenes/README.md
+    const double front_easy = 0.80, front_hard = 0.70;  // examples/scenes/README.md
     const auto& robot = easy.robot();
 
     Arm arms[2];
@@ -294,7 +310,8 @@ int main(int argc, char** argv) {
       else
         targets = {{"easy", &easy}, {"hard", &hard}};
       for (const auto& [label, world] : targets) {
-        Search search{model, {}, {}, kind, ik_seeds, steps};
+        Search search{model, {}, {}, kind, ik_seeds, steps, 0, neutral, 0.03, 0.01};
+        // Neutral near the model's neutral joints; Bottom and Top near the Neutral found.
         if (world == nullptr) {
           search.worlds = {&easy, &hard};
           search.fronts = {front_easy, front_hard};
@@ -328,9 +345,9 @@ int main(int argc, char** argv) {
         std::to_string(opt.seed) +
         "): IK to a tool-point box (fingers into the cell), then a clearance-maximizing hill climb. "
         "'clearances': field values are the padded spheres' clearance (1 cm padding) before the margin "
-        "(environment 5 cm, static body 1 cm); exact values are the unpadded spheres against the exact scene "
+        "(environment 2 cm, static body 1 cm); exact values are the unpadded spheres against the exact scene "
         "(FCL), the static body's primitives and each other. Neutral is the same for Easy and Hard. "
-        "Smallest environment slack (field clearance minus the 5 cm margin) over all six: " +
+        "Smallest environment slack (field clearance minus the 2 cm margin) over all six: " +
         std::to_string(worst_env_slack) + " m; smallest padded self clearance: " + std::to_string(worst_self) +
         " m (the upper-arm/elbow spheres, links 2 and 4: their padded spheres overlap in about half of the joint "
         "space); exactly free (unpadded): " + (all_exact ? "all" : "NOT all") + ".";

@@ -580,8 +580,10 @@ TEST(ShippedScenes, ShelvesAreTheThesisShelfAndHardIsTenCentimetresCloser) {
       EXPECT_GT(shelf.distance(cell - Vector3d(0.3, 0, 0)), 0.2);  // open front
     }
   // In front of the robot (shoulders at x ~0.2-0.25 m, z ~0.37 m), the rows around shoulder height.
-  EXPECT_NEAR(b.min().x(), 0.65, 1e-12);
-  EXPECT_NEAR(hard.objects[0].X_W_O.p.x() - 0.42, 0.55, 1e-12);
+  // Front faces 0.80 m (Easy) and 0.70 m (Hard): 48 and 38 cm ahead of the static body, so
+  // the 0.9 m arms enter the cells without folding back into the chest (examples/scenes/README.md).
+  EXPECT_NEAR(b.min().x(), 0.80, 1e-12);
+  EXPECT_NEAR(hard.objects[0].X_W_O.p.x() - 0.42, 0.70, 1e-12);
   EXPECT_LT(b.min().z(), 0.0);
   EXPECT_GT(b.max().z(), 0.75);
 }
