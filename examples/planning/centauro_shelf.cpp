@@ -250,14 +250,16 @@ ProblemCheck choose_check(ex::ShelfWorld& world, const mc::PrimitiveUnion<double
 
 struct Settings {
   int keyframes = 10, rollouts = 10, reuse = 5, max_iterations = 1000;
-  double time_limit_s = 60, noise = 0.5, decay = 0.99, control_weight = 0.1;
+  double time_limit_s = 60, noise = 0.2, decay = 0.99, control_weight = 0.1;
   double check_delta = 0.02, validation_delta = 0.005;
-  bool cartesian_initial = true;
+  bool cartesian_initial = false;
   // Stop at the first trajectory feasible under every cost (the runtime the tables compare with
   // OMPL's time to a first path), or run on until the cost converges or the time limit.
   bool stop_at_first_feasible = true;
   double ompl_time_limit_s = 60;
 };
+
+std::string fmt(double v, int precision = 2);
 
 template <class EnvField>
 mp::PlanResult plan_stomp(ex::ShelfWorld& world, const kinematics::Model<double>& model, const EnvField& env,
@@ -299,6 +301,22 @@ mp::PlanResult plan_stomp(ex::ShelfWorld& world, const kinematics::Model<double>
     initial = mp::cartesian_line(model, arms, start, goal, st.keyframes, ik).Q;
   }
   auto r = mp::plan(problem, world.robot(), initial, checker, mp::JointLimitVectors::of(model), po);
+  if (!r.success && !r.stomp.feasible && r.path.cols() == st.keyframes + 2) {
+    // Which costs keep the returned trajectory infeasible: each component's total over the
+    // transitions (obstacle, joint limits, duration, torque) and the transitions at or above the
+    // infeasibility constant (1000), in the phase STOMP reached.
+    auto ws = problem.make_workspace();
+    Eigen::VectorXd costs(st.keyframes), extra = Eigen::VectorXd::Constant(1, r.duration);
+    (void)problem.evaluate(r.path, extra, r.stomp.phase, ws, costs);
+    const auto& totals = decltype(problem)::component_totals(ws);
+    std::ostringstream o;
+    o << "; components obstacle " << fmt(totals[0]) << ", joint limits " << fmt(totals[1]) << ", duration "
+      << fmt(totals[2]) << ", torque " << fmt(totals[3]) << "; infeasible transitions (of " << ws.transition.size()
+      << ", 1 = from the start):";
+    for (Index i = 0; i < ws.transition.size(); ++i)
+      if (ws.transition(i) >= 1000) o << " " << i + 1;
+    r.failure += o.str();
+  }
   return r;
 }
 
@@ -339,7 +357,7 @@ Stats stats_of(const std::vector<Attempt>& all, const std::string& method, const
   return s;
 }
 
-std::string fmt(double v, int precision = 2) {
+std::string fmt(double v, int precision) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(precision) << v;
   return o.str();
@@ -359,10 +377,12 @@ int main(int argc, char** argv) {
          {"time-limit", "seconds per attempt (0: mode default: 60 full, 10 quick, 2 smoke)", "0"},
          {"methods", "comma-separated subset of Ours,Ours-OV,RRTConnect,KPIECE", "Ours,Ours-OV,RRTConnect,KPIECE"},
          {"two-threads", "also time every STOMP attempt on 2 threads (same result, by determinism): 1 or 0", "1"},
-         {"initial", "STOMP's initial trajectory: joint (straight line in joint space) or cartesian (tool points on lines, IK)", "cartesian"},
+         {"initial", "STOMP's initial trajectory: joint (straight line in joint space) or cartesian (tool points on lines, IK)", "joint"},
          {"stop", "STOMP's stop: first-feasible (the first trajectory feasible under every cost) or converged", "first-feasible"},
-         {"noise", "STOMP's noise standard deviation (rad)", "0.5"},
+         {"noise", "STOMP's noise standard deviation (rad; 0.5 solved none of the shelf problems in 10 s, 0.2 four of twelve)", "0.2"},
          {"check-delta", "largest sphere travel between the planner's uncertified checks (m)", "0.02"},
+         {"keyframes", "STOMP's interior keyframes N (the thesis: 10)", "10"},
+         {"rollouts", "STOMP's noisy rollouts per iteration K", "10"},
          {"problems", "number of the six problems to run (0: all)", "0"}});
     const std::filesystem::path models = MOTIONGEN_MODELS_DIR;
     const std::filesystem::path scenes = models / ".." / "scenes";
@@ -384,6 +404,10 @@ int main(int argc, char** argv) {
           opt.extra.at("stop"), "'");
     st.noise = std::stod(opt.extra.at("noise"));
     st.check_delta = std::stod(opt.extra.at("check-delta"));
+    st.keyframes = std::stoi(opt.extra.at("keyframes"));
+    st.rollouts = std::stoi(opt.extra.at("rollouts"));
+    check(st.keyframes >= 1, "--keyframes must be at least 1, got ", st.keyframes);
+    check(st.rollouts >= 2, "--rollouts must be at least 2, got ", st.rollouts);
     const int n_problems = std::stoi(opt.extra.at("problems"));
 
     std::vector<Method> methods;
