@@ -111,41 +111,6 @@ Configurations load_configurations(const std::filesystem::path& file, const kine
   return c;
 }
 
-// ---- path metrics ---------------------------------------------------------------------------
-double joint_path_length(const MatrixXd& path) {
-  double s = 0;
-  for (Index k = 0; k + 1 < path.cols(); ++k) s += (path.col(k + 1) - path.col(k)).norm();
-  return s;
-}
-
-// Tool-point path lengths (left, right) along the piecewise-linear joint path, 20 samples per
-// segment, and the sampled points (3 × samples per tool) when asked.
-std::pair<double, double> eef_path_lengths(const mc::SphereRobot<double>& robot, const MatrixXd& path,
-                                           MatrixXd* left_points = nullptr, MatrixXd* right_points = nullptr) {
-  constexpr int kSamples = 20;
-  const Index n = (path.cols() - 1) * kSamples + 1;
-  MatrixXd Q(path.rows(), n);
-  for (Index k = 0; k + 1 < path.cols(); ++k)
-    for (int s = 0; s < kSamples; ++s) Q.col(k * kSamples + s) = path.col(k) + (path.col(k + 1) - path.col(k)) * (s / double(kSamples));
-  Q.col(n - 1) = path.col(path.cols() - 1);
-  auto data = robot.make_data();
-  Eigen::Matrix3Xd P(3, robot.num_spheres() * n);
-  std::vector<Pose<double>> X(static_cast<std::size_t>(robot.num_frames() * n));
-  sphere_centers(robot, data, Q, P, std::span<Pose<double>>(X));
-  double left = 0, right = 0;
-  const auto F = static_cast<std::size_t>(robot.num_frames());
-  if (left_points) left_points->resize(3, n);
-  if (right_points) right_points->resize(3, n);
-  for (Index k = 0; k < n; ++k) {
-    if (left_points) left_points->col(k) = X[static_cast<std::size_t>(k) * F].p;
-    if (right_points) right_points->col(k) = X[static_cast<std::size_t>(k) * F + 1].p;
-    if (k == 0) continue;
-    left += (X[static_cast<std::size_t>(k) * F].p - X[static_cast<std::size_t>(k - 1) * F].p).norm();
-    right += (X[static_cast<std::size_t>(k) * F + 1].p - X[static_cast<std::size_t>(k - 1) * F + 1].p).norm();
-  }
-  return {left, right};
-}
-
 // ---- the planners' collision check ----------------------------------------------------------
 // What the planners check, per problem: the environment field (the 1 cm voxel field, or the exact
 // analytic union of the scene's primitives), the static body field and the self-collision pairs,
@@ -539,11 +504,12 @@ int main(int argc, char** argv) {
             }
             at.runtime_s = at.runtime_without_field_s + (use_exact ? 0.0 : field_s);
             if (at.success) {
-              at.joint_path = joint_path_length(path);
               MatrixXd L, R;
-              const auto [l, r] = eef_path_lengths(world.robot(), path, a == 0 ? &L : nullptr, a == 0 ? &R : nullptr);
-              at.eef_left = l * 100;
-              at.eef_right = r * 100;
+              const ex::PathLengths lengths =
+                  ex::path_lengths(world.robot(), path, 20, a == 0 ? &L : nullptr, a == 0 ? &R : nullptr);
+              at.joint_path = lengths.joint;
+              at.eef_left = lengths.left * 100;
+              at.eef_right = lengths.right * 100;
               if (a == 0)
                 for (const auto& [arm, P] : {std::pair<const char*, const MatrixXd*>{"left", &L}, {"right", &R}})
                   for (Index k = 0; k < P->cols(); ++k)

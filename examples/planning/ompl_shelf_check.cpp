@@ -38,34 +38,6 @@ VectorXd from_json(const json& a, Index n, const std::string& what) {
   return q;
 }
 
-// Sum over segments of the joint-space distance (rad), and of each tool point's travel (m) along
-// the piecewise-linear path (each segment sampled 50 times).
-struct PathLengths {
-  double joint = 0, left = 0, right = 0;
-};
-PathLengths path_lengths(const collision::SphereRobot<double>& robot, const Eigen::MatrixXd& Q) {
-  PathLengths L;
-  auto data = robot.make_data();
-  Matrix3X<double> P(3, robot.num_spheres());
-  std::vector<Pose<double>> X(2);
-  Eigen::Vector3d prev_l = Eigen::Vector3d::Zero(), prev_r = Eigen::Vector3d::Zero();
-  for (Index k = 0; k < Q.cols(); ++k) {
-    if (k > 0) L.joint += (Q.col(k) - Q.col(k - 1)).norm();
-    const int pieces = k == 0 ? 1 : 50;
-    for (int i = 1; i <= pieces; ++i) {
-      const VectorXd q = k == 0 ? VectorXd(Q.col(0)) : VectorXd(Q.col(k - 1) + (Q.col(k) - Q.col(k - 1)) * i / pieces);
-      sphere_centers(robot, data, q, P, std::span<Pose<double>>(X));
-      if (k > 0) {
-        L.left += (X[0].p - prev_l).norm();
-        L.right += (X[1].p - prev_r).norm();
-      }
-      prev_l = X[0].p;
-      prev_r = X[1].p;
-    }
-  }
-  return L;
-}
-
 double floor_to(double v, double step) { return std::floor(v / step) * step; }
 
 }  // namespace
@@ -160,7 +132,7 @@ int main(int argc, char** argv) {
                                                              valid, s);
           bool validated = false;
           std::string why = r.reason;
-          PathLengths L;
+          examples::PathLengths L;
           if (r.success) {
             bool in_limits = true;
             for (Index k = 0; k < r.path.cols(); ++k)
@@ -173,7 +145,7 @@ int main(int argc, char** argv) {
             if (!tc.valid)
               why = "exact collision at segment " + std::to_string(tc.segment) + ", t " + std::to_string(tc.t) +
                     ": sphere " + std::to_string(tc.sphere) + " with " + tc.object;
-            L = path_lengths(world->robot(), r.path);
+            L = examples::path_lengths(world->robot(), r.path, 50);
             // Determinism: the first successful attempt again with its seed must give the same path.
             if (!determinism_checked) {
               determinism_checked = true;

@@ -241,6 +241,44 @@ class ShelfWorld {
   collision::CollisionResult<double> relaxed_result_;
 };
 
+/// Path lengths of a piecewise-linear joint path (one column per waypoint): the joint-space
+/// length (rad) and each tool point's travel (m; the robot's frames 0 and 1, left and right),
+/// every segment sampled `samples` times. The sampled tool points (3 × ((cols − 1) · samples + 1)
+/// per tool) are written when asked.
+struct PathLengths {
+  double joint = 0, left = 0, right = 0;
+};
+inline PathLengths path_lengths(const collision::SphereRobot<double>& robot, const Eigen::MatrixXd& path,
+                                int samples = 20, Eigen::MatrixXd* left_points = nullptr,
+                                Eigen::MatrixXd* right_points = nullptr) {
+  check(path.cols() >= 1 && samples >= 1, "path_lengths: need a waypoint and samples >= 1, got ", path.cols(), " and ",
+        samples);
+  PathLengths L;
+  for (Index k = 0; k + 1 < path.cols(); ++k) L.joint += (path.col(k + 1) - path.col(k)).norm();
+  const Index n = (path.cols() - 1) * samples + 1;
+  Eigen::MatrixXd Q(path.rows(), n);
+  for (Index k = 0; k + 1 < path.cols(); ++k)
+    for (int s = 0; s < samples; ++s)
+      Q.col(k * samples + s) = path.col(k) + (path.col(k + 1) - path.col(k)) * (s / static_cast<double>(samples));
+  Q.col(n - 1) = path.col(path.cols() - 1);
+  auto data = robot.make_data();
+  Matrix3X<double> P(3, robot.num_spheres() * n);
+  const auto F = static_cast<std::size_t>(robot.num_frames());
+  std::vector<Pose<double>> X(F * static_cast<std::size_t>(n));
+  sphere_centers(robot, data, Q, P, std::span<Pose<double>>(X));
+  if (left_points) left_points->resize(3, n);
+  if (right_points) right_points->resize(3, n);
+  for (Index k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k) * F;
+    if (left_points) left_points->col(k) = X[i].p;
+    if (right_points) right_points->col(k) = X[i + 1].p;
+    if (k == 0) continue;
+    L.left += (X[i].p - X[i - F].p).norm();
+    L.right += (X[i + 1].p - X[i + 1 - F].p).norm();
+  }
+  return L;
+}
+
 /// Centauro's planning model of the thesis (ch. 4.5.1, common/robots.hpp): torso_yaw locked at 0,
 /// 14 arm joints, j_arm1_* (left) then j_arm2_* (right).
 inline kinematics::Model<double> centauro_planning_model() {
