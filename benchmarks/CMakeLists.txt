@@ -18,8 +18,9 @@ function(motiongen_add_benchmark NAME)
     target_link_libraries(${NAME} PRIVATE benchmark::benchmark)
   endif()
   target_compile_definitions(${NAME} PRIVATE MOTIONGEN_MODELS_DIR="${PROJECT_SOURCE_DIR}/examples/models")
+  target_include_directories(${NAME} PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)  # common/
   motiongen_register_target(benchmarks ${NAME})
 endfunction()
 
 include(MotiongenModules)
-motiongen_add_module_folders(KIND benchmarks)
+motiongen_add_module_folders(KIND benchmarks IGNORE common)

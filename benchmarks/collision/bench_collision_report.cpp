@@ -16,7 +16,7 @@
 #include "motiongen/collision/fcl.hpp"
 #include "motiongen/collision/scene_file.hpp"
 #include "motiongen/core/rng.hpp"
-#include "motiongen/kinematics/urdf.hpp"
+#include "common/centauro.hpp"
 
 namespace {
 
@@ -25,14 +25,7 @@ using namespace motiongen::collision;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-const kinematics::Model<double>& centauro() {
-  static const kinematics::Model<double> model =
-      kinematics::ModelBuilder<double>(
-          kinematics::load_urdf_file(std::string(MOTIONGEN_MODELS_DIR) + "/centauro/centauro.urdf"))
-          .lock_joints({{"torso_yaw", 0.0}})
-          .build();
-  return model;
-}
+using bench::centauro;
 
 const Scene<double>& shelf() {
   static const Scene<double> scene = load_scene(std::string(MOTIONGEN_MODELS_DIR) + "/../scenes/shelf_easy.json");

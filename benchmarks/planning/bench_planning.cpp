@@ -17,7 +17,7 @@
 
 #include "motiongen/collision/collision.hpp"
 #include "motiongen/collision/scene_file.hpp"
-#include "motiongen/kinematics/urdf.hpp"
+#include "common/centauro.hpp"
 #include "motiongen/planning/costs.hpp"
 #include "motiongen/planning/plan.hpp"
 #include "motiongen/planning/stomp.hpp"
@@ -31,14 +31,7 @@ namespace mp = motiongen::planning;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-const kinematics::Model<double>& centauro() {
-  static const kinematics::Model<double> model =
-      kinematics::ModelBuilder<double>(
-          kinematics::load_urdf_file(std::string(MOTIONGEN_MODELS_DIR) + "/centauro/centauro.urdf"))
-          .lock_joints({{"torso_yaw", 0.0}})
-          .build();
-  return model;
-}
+using bench::centauro;
 
 VectorXd configuration(const char* name) {
   const std::string file = std::string(MOTIONGEN_EXAMPLES_DIR) + "/planning/shelf_configurations.json";
