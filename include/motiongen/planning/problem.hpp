@@ -70,7 +70,7 @@ struct EndpointSpec {
 };
 
 /// Keep a tip axis near a world direction (the orientation cost, e.g. a held glass upright).
-struct OrientationConstraint {
+struct OrientationSpec {
   std::string frame;
   Eigen::Vector3d axis_tip = Eigen::Vector3d::UnitZ();    // unit axis in the tip frame
   Eigen::Vector3d axis_world = Eigen::Vector3d::UnitZ();  // unit target direction in world
@@ -86,7 +86,7 @@ struct CostSpec {
          duration_weight = 1.0, torque_weight = 1.0;
   double obstacle_distance_max = 0.1;  // m, > 0: d_max of eq. 4.7 (d_min is the scene's margins)
   double infeasible_cost = 1000.0;     // > 1: C >> 1, the cost of an infeasible transition
-  std::vector<OrientationConstraint> orientation;  // may be empty
+  std::vector<OrientationSpec> orientation;  // may be empty
 };
 
 /// STOMP's settings (thesis ch. 4.3; defaults as in its experiments).
@@ -270,7 +270,7 @@ inline void check_problem(const PlanningProblem& p) {
         "must be finite and > 1 (feasible costs are in [0, 1]), got ",
         detail::format_number(c.infeasible_cost));
   for (std::size_t i = 0; i < c.orientation.size(); ++i) {
-    const OrientationConstraint& o = c.orientation[i];
+    const OrientationSpec& o = c.orientation[i];
     const std::string f = motiongen::detail::concat("planner.costs.orientation[", i, "]");
     check(!o.frame.empty(), field_label(p, f + ".frame"), "must not be empty");
     check(detail::is_unit(o.axis_tip), field_label(p, f + ".axis_tip"),

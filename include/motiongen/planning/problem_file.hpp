@@ -208,7 +208,7 @@ class ProblemReader {
       const Json& o = list[i];
       if (!o.is_object()) error(f, "must be an object, got ", o.type_name());
       check_keys(o, {"frame", "axis_tip", "axis_world", "tolerance_rad"}, f);
-      OrientationConstraint oc;
+      OrientationSpec oc;
       oc.frame = string(require(o, "frame", f), f + ".frame");
       if (oc.frame.empty()) error(f + ".frame", "must not be empty");
       oc.axis_tip = unit_vector(require(o, "axis_tip", f), f + ".axis_tip");
@@ -456,7 +456,7 @@ inline std::string to_json(const PlanningProblem& p, const std::filesystem::path
   costs["obstacle_distance_max"] = c.obstacle_distance_max;
   costs["infeasible_cost"] = c.infeasible_cost;
   Json orientation = Json::array();
-  for (const OrientationConstraint& o : c.orientation)
+  for (const OrientationSpec& o : c.orientation)
     orientation.push_back(Json{{"frame", o.frame},
                                {"axis_tip", detail::vec3_json(o.axis_tip)},
                                {"axis_world", detail::vec3_json(o.axis_world)},
