@@ -33,3 +33,11 @@ motiongen_add_example(centauro_shelf SOURCES centauro_shelf.cpp SMOKE_ARGS --two
 # The examples' own Eigen instantiations stay hidden, so the dynamic linker cannot bind libompl's
 # calls to them (AVX-512 alignment) instead of libompl's own (SSE2).
 set_target_properties(centauro_shelf ompl_shelf_check PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# A problem file planned with no C++ (centauro_shelf --problem): one of the shelf problems.
+if(MOTIONGEN_BUILD_TESTS)
+  add_test(NAME centauro_shelf.problem
+           COMMAND centauro_shelf --smoke --time-limit 10
+                   --problem ${CMAKE_CURRENT_SOURCE_DIR}/problems/shelf_easy_neutral_bottom.json
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/centauro_shelf_problem)
+  set_tests_properties(centauro_shelf.problem PROPERTIES LABELS example TIMEOUT 300)
+endif()

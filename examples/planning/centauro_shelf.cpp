@@ -31,6 +31,7 @@
 #include "motiongen/planning/costs.hpp"
 #include "motiongen/planning/initial_trajectory.hpp"
 #include "motiongen/planning/plan.hpp"
+#include "motiongen/planning/problem_file.hpp"
 #include "motiongen/planning/trajectory_problem.hpp"
 #include "ompl_baseline.hpp"
 #include "shelf_world.hpp"
@@ -213,11 +214,17 @@ ProblemCheck choose_check(ex::ShelfWorld& world, const mc::PrimitiveUnion<double
   return pc;
 }
 
+// STOMP's settings and the costs: the shelf experiment's defaults, or a problem file's
+// (settings_of below) with the two that problem format 1 has no key for (the control cost's
+// weight and the stop rule) from the command line.
 struct Settings {
   int keyframes = 10, rollouts = 10, reuse = 5, max_iterations = 1000;
-  double time_limit_s = 60, noise = 0.2, decay = 0.99, control_weight = 0.1;
-  double check_delta = 0.02, validation_delta = 0.005;
+  double time_limit_s = 60, noise = 0.2, decay = 1.0, h = 10, control_weight = 0.1;
+  double check_delta = 0.02, validation_delta = 0.005, initial_duration_s = 0;
   bool cartesian_initial = false;
+  // d_max 7 cm: the shelf scenes' 2 cm environment margin + 5 cm; duration and torque at half weight.
+  mp::CostSpec costs{mp::ObstacleSeverity::kOverlapVolume, 1.0, 1.0, 1.0, 0.5, 0.5, 0.07, 1000.0, {}};
+  std::vector<mp::OrientationConstraint> orientation;  // costs.orientation with frame indices
   // Stop at the first trajectory feasible under every cost (the runtime the tables compare with
   // OMPL's time to a first path), or run on until the cost converges or the time limit.
   bool stop_at_first_feasible = true;
@@ -236,12 +243,22 @@ mp::PlanResult plan_stomp(ex::ShelfWorld& world, const kinematics::Model<double>
   ts.start = start;
   ts.goal = goal;
   ts.check_delta = st.check_delta;
+  const mp::CostSpec& cs = st.costs;
   mp::ObstacleCost obstacle;
   obstacle.severity = severity;
-  obstacle.distance_max = pc.settings.environment_margin + 0.05;
-  const mp::TrajectoryProblem problem(world.robot(), planning_parts(world, env, pc.settings, *pc.pairs), options, ts, obstacle,
-                                      mp::JointLimitsCost(model), mp::DurationCost{0.5, 20.0, 0.5, 1000.0},
-                                      mp::TorqueCost<double>(model, 0.5));
+  obstacle.weight = cs.obstacle_weight;
+  obstacle.distance_max = cs.obstacle_distance_max;
+  obstacle.infeasible = cs.infeasible_cost;
+  mp::JointLimitsCost limits(model);
+  limits.weight = cs.limits_weight;
+  limits.infeasible = cs.infeasible_cost;
+  mp::TorqueCost<double> torque(model, cs.torque_weight);
+  torque.infeasible = cs.infeasible_cost;
+  // Last, so the component totals below keep their indices (the shelf problems have none).
+  const mp::OrientationCost orientation{st.orientation, cs.orientation_weight, cs.infeasible_cost};
+  const mp::TrajectoryProblem problem(world.robot(), planning_parts(world, env, pc.settings, *pc.pairs), options, ts,
+                                      obstacle, limits, mp::DurationCost{0.5, 20.0, cs.duration_weight, cs.infeasible_cost},
+                                      torque, orientation);
   mp::PlanOptions po;
   po.stomp.keyframes = st.keyframes;
   po.stomp.rollouts = st.rollouts;
@@ -251,6 +268,8 @@ mp::PlanResult plan_stomp(ex::ShelfWorld& world, const kinematics::Model<double>
   po.stomp.noise_stddev = VectorXd::Constant(1, st.noise);
   po.stomp.extra_noise_stddev = VectorXd::Constant(1, 0.3);
   po.stomp.noise_decay = st.decay;
+  po.stomp.h = st.h;
+  po.initial_duration_s = st.initial_duration_s;
   po.stomp.control_cost_weight = st.control_weight;
   po.stomp.seed = seed;
   po.stomp.stop_at_first_feasible = st.stop_at_first_feasible;
@@ -259,8 +278,9 @@ mp::PlanResult plan_stomp(ex::ShelfWorld& world, const kinematics::Model<double>
   auto checker = world.exact_checker();
   MatrixXd initial = mp::straight_line(problem, st.keyframes);
   if (st.cartesian_initial) {
-    const std::vector<kinematics::Chain> arms = {kinematics::make_chain(model, "torso_2", "left_hand_tcp"),
-                                                 kinematics::make_chain(model, "torso_2", "right_hand_tcp")};
+    std::vector<kinematics::Chain> arms;  // root to each reported frame (Centauro: torso_2 is fixed)
+    for (int f = 0; f < world.robot().num_frames(); ++f)
+      arms.push_back(kinematics::make_chain(model, model.link_name(0), world.robot().frame_name(f)));
     kinematics::IkOptions<double> ik;
     ik.max_iterations = 100;
     initial = mp::cartesian_line(model, arms, start, goal, st.keyframes, ik).Q;
@@ -276,7 +296,9 @@ mp::PlanResult plan_stomp(ex::ShelfWorld& world, const kinematics::Model<double>
     const auto& totals = decltype(problem)::component_totals(ws);
     std::ostringstream o;
     o << "; components obstacle " << fmt(totals[0]) << ", joint limits " << fmt(totals[1]) << ", duration "
-      << fmt(totals[2]) << ", torque " << fmt(totals[3]) << "; infeasible transitions (of " << ws.transition.size()
+      << fmt(totals[2]) << ", torque " << fmt(totals[3]);
+    if (!st.orientation.empty()) o << ", orientation " << fmt(totals[4]);
+    o << "; infeasible transitions (of " << ws.transition.size()
       << ", 1 = from the start):";
     for (Index i = 0; i < ws.transition.size(); ++i)
       if (ws.transition(i) >= 1000) o << " " << i + 1;
@@ -328,6 +350,148 @@ std::string fmt(double v, int precision) {
   return o.str();
 }
 
+// ---- one planning problem file (--problem) -----------------------------------------------------
+// The problem's own robot, scene, endpoints, costs and STOMP settings (problem_format.md), the
+// planners' check chosen by the near-contact rule above, motiongen's STOMP (the file's obstacle
+// cost), exact validation. Writes summary.json, path.csv (the keyframes) and trajectory.csv (the
+// timed trajectory) to --out.
+
+// IK for tip-pose endpoints: one chain per tip frame from the model's root, solved in turn from
+// the seed; chains that share a joint cannot be solved one after the other and are an error.
+VectorXd solve_endpoint(const mp::PlanningProblem& p, const mp::EndpointSpec& e, const std::string& name,
+                        const kinematics::Model<double>& model) {
+  if (!e.from_tip_poses) return e.q;
+  VectorXd q = e.ik_seed.size() > 0 ? e.ik_seed : model.neutral_configuration();
+  std::vector<int> owner(static_cast<std::size_t>(model.nq()), -1);
+  kinematics::Data<double> data(model);
+  kinematics::IkWorkspace<double> ws(model);
+  kinematics::IkResult<double> res(model);
+  kinematics::IkOptions<double> io;
+  io.restarts = 20;
+  for (std::size_t i = 0; i < p.robot.tip_frames.size(); ++i) {
+    const kinematics::Chain chain = kinematics::make_chain(model, model.link_name(0), p.robot.tip_frames[i]);
+    for (int j : chain.q_indices) {
+      check(owner[static_cast<std::size_t>(j)] < 0, p.file.string(), ": field '", name, ".tip_poses': tip frames '",
+            p.robot.tip_frames[static_cast<std::size_t>(std::max(owner[static_cast<std::size_t>(j)], 0))], "' and '",
+            p.robot.tip_frames[i], "' share joint '", model.joint_name(j),
+            "'; give this endpoint as a configuration (q) instead");
+      owner[static_cast<std::size_t>(j)] = static_cast<int>(i);
+    }
+    kinematics::solve_ik(model, data, chain, kinematics::IkTarget<double>::from_pose(e.tip_poses[i]), q, io, ws, res);
+    check(res.converged, p.file.string(), ": field '", name, ".tip_poses[", i, "]': IK for '", p.robot.tip_frames[i],
+          "' did not converge (", kinematics::to_string(res.status), "; position error ", res.position_error,
+          " m, rotation error ", res.rotation_error, " rad): the pose may be out of reach");
+    q = res.q;
+  }
+  return q;
+}
+
+int plan_problem_file(const ex::Options& opt, const std::filesystem::path& file, Settings st, int threads_override) {
+  const mp::PlanningProblem p = mp::load_problem(file);
+  auto urdf = kinematics::load_urdf_file(p.robot.urdf);
+  urdf = kinematics::with_acceleration_limits(urdf, p.robot.limits);
+  mp::check_problem_against_model(p, urdf);
+  std::vector<std::pair<std::string, double>> locked(p.robot.locked.begin(), p.robot.locked.end());
+  const auto model = locked.empty() ? urdf : kinematics::ModelBuilder<double>(urdf).lock_joints(locked).build();
+  for (int i = 0; i < model.nq(); ++i)
+    check(p.robot.joints[static_cast<std::size_t>(i)] == model.joint_name(i), file.string(), ": field 'robot.joints[",
+          i, "]': is '", p.robot.joints[static_cast<std::size_t>(i)], "', the planning model's joint ", i, " is '",
+          model.joint_name(i), "' (list the planning joints in the model's order)");
+  check(p.robot.tip_frames.size() >= 1, file.string(), ": field 'robot.tip_frames': give at least one tip frame (the "
+        "end-effectors whose paths are reported and that the Cartesian initial line moves)");
+
+  // The file's settings; the control weight and the stop rule stay the command line's.
+  const mp::PlannerSpec& ps = p.planner;
+  st.keyframes = ps.keyframes;
+  st.rollouts = ps.rollouts;
+  st.reuse = ps.reuse_best;
+  st.max_iterations = ps.max_iterations;
+  if (!(st.time_limit_s > 0)) st.time_limit_s = ps.time_limit_s;  // --time-limit overrides the file
+  st.noise = ps.noise_stddev;
+  st.decay = ps.noise_decay;
+  st.h = ps.h;
+  st.cartesian_initial = ps.initial == mp::InitialTrajectory::kCartesianLine;
+  st.check_delta = ps.check_delta;
+  st.validation_delta = ps.validation_delta;
+  st.initial_duration_s = ps.duration_initial_s;
+  st.costs = p.costs;
+  for (std::size_t i = 0; i < p.costs.orientation.size(); ++i) {
+    const auto& c = p.costs.orientation[i];
+    const auto it = std::find(p.robot.tip_frames.begin(), p.robot.tip_frames.end(), c.frame);
+    check(it != p.robot.tip_frames.end(), file.string(), ": field 'planner.costs.orientation[", i, "].frame': '",
+          c.frame, "' is not one of robot.tip_frames");
+    check(c.tolerance_rad > 0 && c.tolerance_rad < M_PI, file.string(), ": field 'planner.costs.orientation[", i,
+          "].tolerance_rad': the orientation cost needs a tolerance in (0, pi), got ", c.tolerance_rad);
+    st.orientation.push_back({static_cast<int>(it - p.robot.tip_frames.begin()), c.axis_tip, c.axis_world,
+                              c.tolerance_rad});
+  }
+  const int threads = threads_override > 0 ? threads_override : ps.threads;
+
+  const auto t_world = std::chrono::steady_clock::now();
+  ex::ShelfWorld world(model, p.scene, p.robot.tip_frames);
+  const double world_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_world).count();
+  const auto& fs = world.environment().stats();
+  const double field_s = (fs.rasterize_ms + fs.edt_ms) / 1000.0;
+  const mc::PrimitiveUnion<double> exact_env = mc::scene_primitive_union(world.scene());
+  const VectorXd start = solve_endpoint(p, p.start, "start", model), goal = solve_endpoint(p, p.goal, "goal", model);
+  const ProblemCheck pc = choose_check(world, exact_env, start, goal, file.filename().string());
+  std::cout << "centauro_shelf --problem " << file.string() << ": model '" << model.name() << "' (" << model.nq()
+            << " planning joints), scene '" << p.scene.name << "', environment field " << fmt(field_s * 1000, 0)
+            << " ms; planners' check: rule " << pc.rule << " (" << pc.settings.label() << "); "
+            << mp::to_string(p.costs.obstacle) << " obstacle cost, seed " << ps.seed << ", " << threads
+            << " thread(s). Simulated model only.\n";
+  const mp::PlanResult r =
+      pc.settings.exact_field
+          ? plan_stomp(world, model, exact_env, pc, p.costs.obstacle, start, goal, ps.seed, threads, st)
+          : plan_stomp(world, model, world.environment().sdf(), pc, p.costs.obstacle, start, goal, ps.seed, threads, st);
+  json out = {{"problem", file.string()},
+              {"success", r.success},
+              {"failure", r.failure},
+              {"check_rule", pc.rule},
+              {"check", pc.settings.label()},
+              {"iterations", r.stomp.iterations},
+              {"duration_optimized_s", r.duration},
+              {"runtime_s", r.timings.total_s() + (pc.settings.exact_field ? 0.0 : field_s)},
+              {"runtime_without_field_s", r.timings.total_s()},
+              {"field_build_s", field_s},
+              {"world_setup_s", world_s},
+              {"timings_s",
+               {{"initialization", r.timings.initialization_s},
+                {"optimization", r.timings.optimization_s},
+                {"validation", r.timings.validation_s}}},
+              {"cost_history", r.stomp.cost_history}};
+  std::ofstream path_csv(opt.out / "path.csv");
+  path_csv << "keyframe";
+  for (const auto& j : p.robot.joints) path_csv << "," << j;
+  path_csv << "\n";
+  for (Index k = 0; k < r.path.cols(); ++k) {
+    path_csv << k;
+    for (Index j = 0; j < r.path.rows(); ++j) path_csv << "," << r.path(j, k);
+    path_csv << "\n";
+  }
+  if (r.success) {
+    const ex::PathLengths lengths = ex::path_lengths(world.robot(), r.path, 20);
+    out["joint_path_rad"] = lengths.joint;
+    out["trajectory_duration_s"] = r.trajectory.duration();
+    std::ofstream traj_csv(opt.out / "trajectory.csv");
+    traj_csv << "t";
+    for (const auto& j : p.robot.joints) traj_csv << "," << j;
+    traj_csv << "\n";
+    for (Index k = 0; k < r.trajectory.size(); ++k) {
+      traj_csv << r.trajectory.times()(k);
+      for (Index j = 0; j < r.trajectory.dof(); ++j) traj_csv << "," << r.trajectory.q()(j, k);
+      traj_csv << "\n";
+    }
+  }
+  std::ofstream(opt.out / "summary.json") << out.dump(2) << "\n";
+  std::cout << (r.success ? "planned" : "FAILED") << " in " << fmt(r.timings.total_s(), 3) << " s ("
+            << r.stomp.iterations << " iterations"
+            << (r.success ? "; validated exactly, trajectory " + fmt(r.trajectory.duration(), 2) + " s" : "; " + r.failure)
+            << "). Wrote " << (opt.out / "summary.json").string() << ", path.csv" << (r.success ? ", trajectory.csv" : "")
+            << "\n";
+  return r.success ? 0 : 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -339,16 +503,21 @@ int main(int argc, char** argv) {
         "exactly. Simulated model only.",
         {{"attempts", "STOMP attempts per problem (0: mode default: 100 full, 3 quick, 1 smoke)", "0"},
          {"ompl-attempts", "OMPL attempts per problem (0: mode default: 20 full, 1 quick, 1 smoke)", "0"},
-         {"time-limit", "seconds per attempt (0: mode default: 60 full, 10 quick, 2 smoke)", "0"},
+         {"time-limit", "seconds per attempt (0: mode default: 60 full, 10 quick, 2 smoke; with --problem: the file's)", "0"},
          {"methods", "comma-separated subset of Ours,Ours-OV,RRTConnect,KPIECE", "Ours,Ours-OV,RRTConnect,KPIECE"},
          {"two-threads", "also time every STOMP attempt on 2 threads (same result, by determinism): 1 or 0", "1"},
          {"initial", "STOMP's initial trajectory: joint (straight line in joint space) or cartesian (tool points on lines, IK)", "joint"},
          {"stop", "STOMP's stop: first-feasible (the first trajectory feasible under every cost) or converged", "first-feasible"},
-         {"noise", "STOMP's noise standard deviation (rad; 0.5 solved none of the shelf problems in 10 s, 0.2 four of twelve)", "0.2"},
+         {"noise", "STOMP's noise standard deviation (rad; on the first shelf configurations 0.5 solved none of the problems in 10 s, 0.2 four of twelve)", "0.2"},
          {"check-delta", "largest sphere travel between the planner's uncertified checks (m)", "0.02"},
          {"keyframes", "STOMP's interior keyframes N (the thesis: 10)", "10"},
          {"rollouts", "STOMP's noisy rollouts per iteration K", "10"},
-         {"problems", "number of the six problems to run (0: all)", "0"}});
+         {"noise-decay", "STOMP's noise decay per iteration, in (0, 1] (1: none; 0.99 left the noise too small to leave a cell in time)", "1"},
+         {"problems", "number of the six problems to run (0: all)", "0"},
+         {"problem", "plan this one problem file instead (problem_format.md; e.g. examples/planning/problems/shelf_easy_bottom_top.json)", ""},
+         {"threads", "with --problem: threads for the rollouts (0: the file's planner.threads)", "0"},
+         {"configurations", "the start and goal configurations (empty: examples/planning/shelf_configurations.json)", ""},
+         {"only", "comma-separated problems to run instead (e.g. bottom-top,top-bottom; empty: --problems)", ""}});
     const std::filesystem::path models = MOTIONGEN_MODELS_DIR;
     const std::filesystem::path scenes = models / ".." / "scenes";
     const std::filesystem::path here = std::filesystem::path(MOTIONGEN_EXAMPLES_DIR) / "planning";
@@ -371,9 +540,15 @@ int main(int argc, char** argv) {
     st.check_delta = std::stod(opt.extra.at("check-delta"));
     st.keyframes = std::stoi(opt.extra.at("keyframes"));
     st.rollouts = std::stoi(opt.extra.at("rollouts"));
+    st.decay = std::stod(opt.extra.at("noise-decay"));
+    check(st.decay > 0 && st.decay <= 1, "--noise-decay must be in (0, 1], got ", st.decay);
     check(st.keyframes >= 1, "--keyframes must be at least 1, got ", st.keyframes);
     check(st.rollouts >= 2, "--rollouts must be at least 2, got ", st.rollouts);
     const int n_problems = std::stoi(opt.extra.at("problems"));
+    if (!opt.extra.at("problem").empty()) {
+      st.time_limit_s = std::stod(opt.extra.at("time-limit"));  // 0: the file's
+      return plan_problem_file(opt, opt.extra.at("problem"), st, std::stoi(opt.extra.at("threads")));
+    }
 
     std::vector<Method> methods;
     {
@@ -390,14 +565,29 @@ int main(int argc, char** argv) {
 
     const auto spec = ex::example_robots(models)[1];  // Centauro, torso_yaw locked
     const auto model = ex::load_robot(spec);
-    const Configurations configs = load_configurations(here / "shelf_configurations.json", model);
+    const Configurations configs = load_configurations(
+        opt.extra.at("configurations").empty() ? here / "shelf_configurations.json"
+                                               : std::filesystem::path(opt.extra.at("configurations")),
+        model);
     const std::vector<std::pair<std::string, std::string>> all_problems = {
         {"neutral", "bottom"}, {"neutral", "top"}, {"bottom", "neutral"},
         {"bottom", "top"},     {"top", "neutral"}, {"top", "bottom"}};
     const std::size_t np = n_problems > 0 ? std::min<std::size_t>(static_cast<std::size_t>(n_problems), 6)
                                           : (opt.mode == ex::RunMode::kSmoke ? 1 : 6);
-    const std::vector<std::pair<std::string, std::string>> problems(all_problems.begin(),
-                                                                    all_problems.begin() + static_cast<std::ptrdiff_t>(np));
+    std::vector<std::pair<std::string, std::string>> problems(all_problems.begin(),
+                                                              all_problems.begin() + static_cast<std::ptrdiff_t>(np));
+    if (!opt.extra.at("only").empty()) {
+      problems.clear();
+      std::stringstream ss(opt.extra.at("only"));
+      std::string name;
+      while (std::getline(ss, name, ',')) {
+        const auto it = std::find_if(all_problems.begin(), all_problems.end(),
+                                     [&](const auto& p) { return p.first + "-" + p.second == name; });
+        check(it != all_problems.end(), "--only: unknown problem '", name,
+              "' (neutral-bottom, neutral-top, bottom-neutral, bottom-top, top-neutral, top-bottom)");
+        problems.push_back(*it);
+      }
+    }
     const std::vector<std::string> tasks =
         opt.mode == ex::RunMode::kSmoke ? std::vector<std::string>{"Easy"} : std::vector<std::string>{"Easy", "Hard"};
 

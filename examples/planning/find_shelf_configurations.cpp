@@ -4,8 +4,10 @@
 // 14-DoF Centauro planning model, written to shelf_configurations.json with their clearances.
 //
 // Procedure, per configuration and arm (left hand in the y > 0 column), deterministic in --seed:
-//   1. A tool-point box and an approach cone: Neutral x 0.30-0.45 m, |y| 0.15-0.35 m, z -0.15 to
-//      0.25 m, fingers within 60 deg of +x; Bottom/Top 8-14 cm behind the shelf's front face, |y|
+//   1. A tool-point box and an approach cone: Neutral x 0.30-0.45 m, |y| 0.15-0.35 m, z 0.10 to
+//      0.35 m (about the middle board's height, so that neither row is far below or above; with
+//      -0.15 to 0.25 m the Top problems went unsolved, with 0.25 to 0.45 m the Bottom ones),
+//      fingers within 60 deg of +x; Bottom/Top 8-14 cm behind the shelf's front face, |y|
 //      0.14-0.30 m (cell centre 0.22), z within 6 cm of the cell centre (0.13 / 0.57 m), fingers
 //      (the hand's -z axis) within 20 deg of +x (into the cell).
 //   2. solve_ik (Levenberg-Marquardt, chain torso_2 -> *_hand_tcp) to random points of the box
@@ -15,7 +17,11 @@
 //      clearance minus the scene's margin, 2 cm, static-body clearance minus 1 cm, both with 1 cm
 //      padding) and the self-collision clearance. The score is that slack capped at 3 cm, less
 //      1 cm per radian of the arm's joint distance from a reference (the model's neutral joints
-//      for Neutral, the Neutral found for Bottom and Top), so start and goal share an IK branch. The best IK answers are refined by a seeded random hill climb in
+//      for Neutral, the Neutral found for Bottom and Top), so start and goal share an IK branch.
+//      Bottom and Top also lose the arm's worst slack shortfall along the first 30 % of the joint
+//      line toward Neutral (--exit-fraction): the straight way out of the cell should be free, or
+//      STOMP, whose keyframes next to a fixed endpoint move least, is left to find it alone (without
+//      this term 24 of 36 quick attempts succeeded, with it 30). The best IK answers are refined by a seeded random hill climb in
 //      the arm's 7 joints that keeps the tool point in its box and cone and the joints in limits,
 //      accepting a step that does not lower the score (step size adapted to the acceptance).
 //   4. Left, right, then left again (self-collision couples the arms); Neutral is scored as the
@@ -57,6 +63,8 @@ struct ToolRegion {
   }
 };
 
+double neutral_z_lo = 0.10, neutral_z_hi = 0.35;  // --neutral-z
+
 ToolRegion tool_region(Kind kind, double front_x, int side /* +1 left, -1 right */) {
   const double deg = std::numbers::pi / 180;
   const auto ys = [&](double a, double b) { return side > 0 ? std::pair{a, b} : std::pair{-b, -a}; };
@@ -65,8 +73,8 @@ ToolRegion tool_region(Kind kind, double front_x, int side /* +1 left, -1 right 
     // The shoulders are at x 0.2 m: a tool point at x 0.3-0.45 m with the fingers straight ahead
     // would fold the wrist behind the elbow, so the fingers may tilt (down) by up to 60 deg.
     const auto [y0, y1] = ys(0.15, 0.35);
-    r.lo = Vector3d(0.30, y0, -0.15);
-    r.hi = Vector3d(0.45, y1, 0.25);
+    r.lo = Vector3d(0.30, y0, neutral_z_lo);
+    r.hi = Vector3d(0.45, y1, neutral_z_hi);
     r.max_angle = 60 * deg;
   } else {
     const double zc = kind == Kind::kBottom ? 0.13 : 0.57;  // cell centres (examples/scenes/README.md)
@@ -96,10 +104,23 @@ struct Arm {
 
 // The arm's score in one world (file comment, step 3). Outside its region the tool scores below
 // -1 by how far outside it is, so a climb from an IK answer that missed the region walks into it.
+double arm_slack_of_last(examples::ShelfWorld& w, const Arm& arm);
+
 double arm_score(examples::ShelfWorld& w, const Arm& arm, const ToolRegion& region, const VectorXd& q) {
   w.report(q, /*all_distances=*/true);
   const double outside = region.violation(w.last_tool(arm.frame));
   if (outside > 0) return -1 - outside;
+  return arm_slack_of_last(w, arm);
+}
+
+// The arm's smallest slack at q, wherever its tool is.
+double arm_slack(examples::ShelfWorld& w, const Arm& arm, const VectorXd& q) {
+  w.report(q, /*all_distances=*/true);
+  return arm_slack_of_last(w, arm);
+}
+
+// The arm's smallest slack in the last report.
+double arm_slack_of_last(examples::ShelfWorld& w, const Arm& arm) {
   const auto& r = w.last();
   const auto& radii = w.robot().radii();
   const double pad = w.scene().padding;
@@ -147,10 +168,26 @@ struct Search {
     for (int j : arm.chain.q_indices) d2 += (q(j) - reference(j)) * (q(j) - reference(j));
     return std::sqrt(d2);
   }
+  // The smallest slack of the arm along the first `exit_fraction` of the joint line from q to the
+  // reference (this arm's joints moving, the other's held), by the first world's field: how far
+  // the straight way out of the cell is from free (0 when it is free).
+  double exit_fraction = 0;
+  int exit_samples = 6;
+  double exit_shortfall(const Arm& arm, const VectorXd& q) const {
+    if (exit_fraction <= 0) return 0;
+    double worst = 0;
+    VectorXd p = q;
+    for (int k = 1; k <= exit_samples; ++k) {
+      const double t = exit_fraction * k / exit_samples;
+      for (int j : arm.chain.q_indices) p(j) = q(j) + t * (reference(j) - q(j));
+      for (examples::ShelfWorld* w : worlds) worst = std::min(worst, arm_slack(*w, arm, p));
+    }
+    return worst;
+  }
   double score(const Arm& arm, int side, const VectorXd& q) const {
     const double s = slack(arm, side, q);
     if (s < -1) return s;  // the tool is outside its region: walk into it first
-    return std::min(s, enough_slack) - distance_weight * distance(arm, q);
+    return std::min(s, enough_slack) + exit_shortfall(arm, q) - distance_weight * distance(arm, q);
   }
 
   // Improves the arm's joints in q (steps 2-3); returns the score reached.
@@ -233,7 +270,9 @@ int main(int argc, char** argv) {
       "for the Easy and Hard shelves with motiongen's IK and a clearance-maximizing search, and\n"
       "writes them with their field and exact clearances (simulated Centauro model).",
       {{"write", "also write the configurations file here (e.g. examples/planning/shelf_configurations.json)", ""},
-       {"climb-steps", "hill-climb steps per arm and pass (0: mode default)", "0"}});
+       {"climb-steps", "hill-climb steps per arm and pass (0: mode default)", "0"},
+       {"neutral-z", "Neutral's tool-point height range lo,hi (m; the middle board is at 0.33-0.37)", "0.10,0.35"},
+       {"exit-fraction", "part of the joint line from a cell configuration toward Neutral that should be free (0: not scored)", "0.3"}});
   try {
     const auto model = examples::centauro_planning_model();
     examples::ShelfWorld easy(model, examples::shelf_scene_file("shelf_easy"));
@@ -260,6 +299,16 @@ int main(int argc, char** argv) {
     int steps = std::stoi(opt.extra.at("climb-steps"));
     if (steps <= 0) steps = opt.pick(8000, 2000, 200);
     const int ik_seeds = opt.pick(96, 32, 8);
+    {
+      const std::string z = opt.extra.at("neutral-z");
+      const auto comma = z.find(',');
+      check(comma != std::string::npos, "--neutral-z: expected lo,hi, got '", z, "'");
+      neutral_z_lo = std::stod(z.substr(0, comma));
+      neutral_z_hi = std::stod(z.substr(comma + 1));
+      check(neutral_z_lo < neutral_z_hi, "--neutral-z: lo must be below hi, got '", z, "'");
+    }
+    const double exit_fraction = std::stod(opt.extra.at("exit-fraction"));
+    check(exit_fraction >= 0 && exit_fraction <= 1, "--exit-fraction must be in [0, 1], got ", exit_fraction);
     Rng rng(opt.seed);
 
     json file;
@@ -310,7 +359,7 @@ int main(int argc, char** argv) {
       else
         targets = {{"easy", &easy}, {"hard", &hard}};
       for (const auto& [label, world] : targets) {
-        Search search{model, {}, {}, kind, ik_seeds, steps, 0, neutral, 0.03, 0.01};
+        Search search{model, {}, {}, kind, ik_seeds, steps, 0, neutral, 0.03, 0.01, kind == Kind::kNeutral ? 0.0 : exit_fraction};
         // Neutral near the model's neutral joints; Bottom and Top near the Neutral found.
         if (world == nullptr) {
           search.worlds = {&easy, &hard};

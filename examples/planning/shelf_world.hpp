@@ -45,11 +45,17 @@ class ShelfWorld {
                                           collision::FieldPart<collision::VoxelSdf<double>>,
                                           collision::SelfCollisionPart<double>>;
 
+  /// The shelf experiment's world: a scene file, Centauro's two tool frames reported.
   ShelfWorld(const kinematics::Model<double>& model, const std::filesystem::path& scene_file)
-      : scene_(collision::load_scene(scene_file)),
+      : ShelfWorld(model, collision::load_scene(scene_file), {"left_hand_tcp", "right_hand_tcp"}) {}
+
+  /// Any scene and robot (a planning problem file's): `frames` are the robot's reported frames
+  /// (tip frames), in order.
+  ShelfWorld(const kinematics::Model<double>& model, collision::Scene<double> scene, std::vector<std::string> frames)
+      : scene_(std::move(scene)),
         env_(collision::build_environment_field(scene_)),
         body_(model, collision::StaticBodyOptions<double>{scene_.resolution, 0.3}),
-        robot_(model, {"left_hand_tcp", "right_hand_tcp"}),
+        robot_(model, std::move(frames)),
         acm_(make_acm(model, robot_, scene_.padding)),
         // Exact below 10 cm, so the self clearance a configuration search maximizes is not a bound
         // (the planners' verdict, overlap or not, is the same at any activation distance).
@@ -190,8 +196,11 @@ class ShelfWorld {
     // Each arm's links 2 and 4 (two joints apart, around the elbow): their padded spheres overlap
     // in 46 % of uniformly sampled configurations and the unpadded ones by up to 2.5 mm, so the
     // sphere model cannot tell a real contact there; MoveIt's setup would mark the pair as
-    // colliding by default. Allowed, as the links 3 and 5 pair already is.
-    for (const char* arm : {"arm1_", "arm2_"}) acm.allow(model, std::string(arm) + "2", std::string(arm) + "4");
+    // colliding by default. Allowed, as the links 3 and 5 pair already is (Centauro only: other
+    // robots keep their pairs).
+    for (const char* arm : {"arm1_", "arm2_"})
+      if (model.has_link(std::string(arm) + "2") && model.has_link(std::string(arm) + "4"))
+        acm.allow(model, std::string(arm) + "2", std::string(arm) + "4");
     return acm;
   }
 

@@ -16,6 +16,7 @@
 #include "motiongen/kinematics/limits_file.hpp"
 #include "motiongen/kinematics/model_builder.hpp"
 #include "motiongen/kinematics/urdf.hpp"
+#include "motiongen/planning/costs.hpp"  // beside problem.hpp: the two may not share a type name
 #include "motiongen/planning/problem_file.hpp"
 
 namespace motiongen::planning {
@@ -551,6 +552,39 @@ TEST(ShippedProblems, ShelfEasyNeutralBottomLoadsAndMatchesCentauro) {
   EXPECT_EQ(back.robot.urdf, p.robot.urdf);
   EXPECT_EQ(back.start.q, p.start.q);
   EXPECT_EQ(back.goal.q, p.goal.q);
+}
+
+// The twelve shelf problem files are written from shelf_configurations.json with centauro_shelf's
+// settings (make_shelf_problems.py): regenerating one without the other fails here.
+TEST(ShippedProblems, ShelfProblemsMatchTheConfigurationsAndTheExperimentsSettings) {
+  std::ifstream in(kProblemsDir / ".." / "shelf_configurations.json");
+  ASSERT_TRUE(in) << "cannot open shelf_configurations.json";
+  const Json configs = Json::parse(in);
+  const char* names[] = {"neutral", "bottom", "top"};
+  int files = 0;
+  for (const char* task : {"easy", "hard"})
+    for (const char* from : names)
+      for (const char* to : names) {
+        if (std::string(from) == to) continue;
+        const fs::path file = kProblemsDir / (std::string("shelf_") + task + "_" + from + "_" + to + ".json");
+        SCOPED_TRACE(file.string());
+        const PlanningProblem p = load_problem(file);
+        ++files;
+        for (const auto& [spec, name] : {std::pair{&p.start, from}, std::pair{&p.goal, to}}) {
+          const auto& q = configs.at(task).at(name);
+          ASSERT_EQ(spec->q.size(), static_cast<Eigen::Index>(q.size()));
+          for (Eigen::Index i = 0; i < spec->q.size(); ++i)
+            EXPECT_EQ(spec->q(i), q[static_cast<std::size_t>(i)].get<double>()) << name << " joint " << i;
+        }
+        EXPECT_EQ(p.scene.name, std::string("shelf_") + task);
+        EXPECT_EQ(p.planner.keyframes, 10);
+        EXPECT_EQ(p.planner.noise_stddev, 0.2);
+        EXPECT_EQ(p.planner.noise_decay, 1.0);
+        EXPECT_EQ(p.costs.obstacle_distance_max, 0.07);
+        EXPECT_EQ(p.costs.duration_weight, 0.5);
+        EXPECT_EQ(p.costs.torque_weight, 0.5);
+      }
+  EXPECT_EQ(files, 12);
 }
 
 TEST(ShippedProblems, TheFormatDocumentsExampleReads) {
