@@ -75,6 +75,8 @@ def paths_figure(out):
                             continue
                         ax.plot(pts[a], pts[b], style, color=colours[p], linewidth=1.4)
                 ax.set_aspect("equal", adjustable="datalim")
+                if vi == 0:
+                    ax.invert_xaxis()  # seen from behind the robot: +y (the left hand) on the left
                 ax.set_xlabel(la)
                 ax.set_ylabel(lb)
                 ax.set_title(f"{task}: {method}, from {view}", fontsize=10)
@@ -82,9 +84,9 @@ def paths_figure(out):
     handles = [Line2D([], [], color=colours[p], label=p) for p in problems]
     handles += [Line2D([], [], color="black", linestyle="-", label="left hand"),
                 Line2D([], [], color="black", linestyle="--", label="right hand")]
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=9, frameon=False)
+    fig.legend(handles=handles, loc="lower center", ncol=(len(handles) + 1) // 2, fontsize=9, frameon=False)
     fig.suptitle("Centauro shelf: tool-point paths (simulated model; first attempt per problem)", fontsize=12)
-    fig.tight_layout(rect=(0, 0.05, 1, 0.96))
+    fig.tight_layout(rect=(0, 0.07, 1, 0.96))
     fig.savefig(out / "eef_paths.png", dpi=DPI)
     plt.close(fig)
     return True
