@@ -215,7 +215,7 @@ ProblemCheck choose_check(ex::ShelfWorld& world, const mc::PrimitiveUnion<double
 }
 
 // STOMP's settings and the costs: the shelf experiment's defaults, or a problem file's
-// (settings_of below) with the two that problem format 1 has no key for (the control cost's
+// (plan_problem_file below) with the two that problem format 1 has no key for (the control cost's
 // weight and the stop rule) from the command line.
 struct Settings {
   int keyframes = 10, rollouts = 10, reuse = 5, max_iterations = 1000;
@@ -472,6 +472,8 @@ int plan_problem_file(const ex::Options& opt, const std::filesystem::path& file,
   if (r.success) {
     const ex::PathLengths lengths = ex::path_lengths(world.robot(), r.path, 20);
     out["joint_path_rad"] = lengths.joint;
+    out["tip_path_m"] = world.robot().num_frames() > 1 ? json::array({lengths.left, lengths.right})
+                                                        : json::array({lengths.left});
     out["trajectory_duration_s"] = r.trajectory.duration();
     std::ofstream traj_csv(opt.out / "trajectory.csv");
     traj_csv << "t";

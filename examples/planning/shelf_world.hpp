@@ -251,7 +251,8 @@ class ShelfWorld {
 };
 
 /// Path lengths of a piecewise-linear joint path (one column per waypoint): the joint-space
-/// length (rad) and each tool point's travel (m; the robot's frames 0 and 1, left and right),
+/// length (rad) and each tool point's travel (m; the robot's frames 0 and 1, left and right; a
+/// robot with one reported frame gives its travel as both),
 /// every segment sampled `samples` times. The sampled tool points (3 × ((cols − 1) · samples + 1)
 /// per tool) are written when asked.
 struct PathLengths {
@@ -279,11 +280,12 @@ inline PathLengths path_lengths(const collision::SphereRobot<double>& robot, con
   if (right_points) right_points->resize(3, n);
   for (Index k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k) * F;
+    const std::size_t r = F > 1 ? i + 1 : i;  // one reported frame: "right" repeats it
     if (left_points) left_points->col(k) = X[i].p;
-    if (right_points) right_points->col(k) = X[i + 1].p;
+    if (right_points) right_points->col(k) = X[r].p;
     if (k == 0) continue;
     L.left += (X[i].p - X[i - F].p).norm();
-    L.right += (X[i + 1].p - X[i + 1 - F].p).norm();
+    L.right += (X[r].p - X[r - F].p).norm();
   }
   return L;
 }

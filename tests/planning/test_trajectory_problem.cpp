@@ -160,6 +160,52 @@ TEST(ObstacleCost, ValuesBoundsAndSeverities) {
   EXPECT_THAT(error_message([&] { c.validate(); }), HasSubstr("ObstacleCost: weight must be in [0, 1]"));
 }
 
+// An infeasible transition costs more the more of its checks collide and the deeper they do, and
+// never less than C; a grazing contact and a deep one must not cost the same (the earlier rule,
+// the mean floored at C, gave C to both).
+TEST(ObstacleCost, InfeasibleTransitionsAreGradedByExtentAndDepth) {
+  Fixture f;
+  const auto parts = f.parts();
+  mc::CollisionScratch<mc::SphereRobot<double>> scratch(f.robot);
+  auto report = [&](double q1) {
+    auto r = mc::make_collision_results(f.robot, parts, 1);
+    mc::collision_report(f.robot, parts, f.options, Eigen::Vector2d(q1, 0), scratch, r);
+    return r[0];
+  };
+  ObstacleCost c;
+  const auto free = report(3.1), shallow = report(0.15), deep = report(0.0);
+  ASSERT_TRUE(c.configuration_cost(free).feasible);
+  ASSERT_FALSE(c.configuration_cost(shallow).feasible);
+  ASSERT_GT(c.configuration_cost(deep).value, c.configuration_cost(shallow).value);
+  // A transition whose ends are free, with five intermediate checks.
+  auto transition_cost = [&](std::vector<mc::CollisionResult<double>> inter) {
+    const std::vector<mc::CollisionResult<double>> keys = {free, free};
+    const std::vector<Index> order = {0, 1, 2, 3, 4};
+    TransitionContext ctx;
+    ctx.index = 0;
+    ctx.transitions = 1;
+    ctx.order = order;
+    ctx.key_results = keys;
+    ctx.inter_results = inter;
+    ObstacleCost::Workspace ws;
+    return c.evaluate(ctx, ws);
+  };
+  const ComponentCost none = transition_cost({free, free, free, free, free});
+  const ComponentCost one = transition_cost({free, free, shallow, free, free});
+  const ComponentCost two = transition_cost({free, shallow, shallow, free, free});
+  const ComponentCost one_deep = transition_cost({free, free, deep, free, free});
+  EXPECT_TRUE(none.feasible);
+  EXPECT_LT(none.value, 1.0);
+  for (const ComponentCost* k : {&one, &two, &one_deep}) {
+    EXPECT_FALSE(k->feasible);
+    EXPECT_GT(k->value, c.infeasible);
+  }
+  EXPECT_GT(two.value, one.value);
+  EXPECT_GT(one_deep.value, one.value);
+  // The rule itself: C (1 + Σ_inf value / C / checks), 7 checks.
+  EXPECT_NEAR(one.value, c.infeasible * (1 + c.configuration_cost(shallow).value / c.infeasible / 7.0), 1e-9);
+}
+
 TransitionContext keyframe_context(const MatrixXd& Q, const MatrixXd& vel, const MatrixXd& acc, double T) {
   TransitionContext ctx;
   ctx.Q = &Q;

@@ -95,8 +95,12 @@ struct NoWorkspace {};
 ///   infeasible (d ≤ d_min in some part):  C + C · severity,
 ///   d ≥ d_max in every part:              0,
 ///   otherwise:                            λ · max_part (1 − (d − d_min)/(d_max − d_min)).
-/// The transition's cost is the mean over its checks when any check is infeasible (so both the
-/// depth and the extent of a collision count), else the largest over its checks.
+/// The transition's cost when any of its n checks is infeasible is C · (1 + Σ_inf (1 + severity) / n):
+/// above C by the share of its checks that collide and by how deeply, so that a rollout that
+/// shrinks a collision scores below one that does not (the mean over the checks floored at C,
+/// the earlier rule, was C alone unless nearly every check collided: a grazing contact and a deep
+/// one cost the same, and STOMP could not free the last colliding transition of a shelf entry).
+/// Otherwise it is the largest over its checks.
 struct ObstacleCost {
   using Workspace = detail::NoWorkspace;
   ObstacleSeverity severity = ObstacleSeverity::kOverlapVolume;
@@ -138,15 +142,17 @@ struct ObstacleCost {
   }
 
   [[nodiscard]] ComponentCost evaluate(const TransitionContext& ctx, Workspace&) const {
-    double worst = 0, sum = 0;
+    double worst = 0, excess = 0;  // excess: Σ over the infeasible checks of value / C = 1 + severity
     bool feasible = true;
     for (Index j = 0; j < ctx.checks(); ++j) {
       const ComponentCost c = configuration_cost(ctx.result(j));
-      feasible = feasible && c.feasible;
+      if (!c.feasible) {
+        feasible = false;
+        excess += c.value / infeasible;
+      }
       worst = std::max(worst, c.value);
-      sum += c.value;
     }
-    if (!feasible) return {std::max(infeasible, sum / static_cast<double>(ctx.checks())), false};
+    if (!feasible) return {infeasible * (1.0 + excess / static_cast<double>(ctx.checks())), false};
     return {worst, true};
   }
 };
