@@ -720,10 +720,14 @@ int main(int argc, char** argv) {
     }
 
     // ---- tables and summary -------------------------------------------------------------------
+    const bool any_stomp = std::any_of(methods.begin(), methods.end(), [](const Method& m) { return m.stomp; });
+    const bool any_ompl = std::any_of(methods.begin(), methods.end(), [](const Method& m) { return !m.stomp; });
     std::ostringstream md;
     md << "# Centauro shelf experiment (thesis tables 4.1 and 4.2), simulated model\n\n"
-       << "Mode " << to_string(opt.mode) << ", seed " << opt.seed << "; STOMP " << attempts << " attempts per problem, OMPL "
-       << ompl_attempts << "; " << st.time_limit_s << " s per attempt; 1 thread (2-thread mean beside). Runtimes in s, "
+       << "Mode " << to_string(opt.mode) << ", seed " << opt.seed << "; "
+       << (any_stomp ? std::to_string(attempts) : std::string("no")) << " STOMP attempts per problem, "
+       << (any_ompl ? std::to_string(ompl_attempts) : std::string("no")) << " OMPL; " << st.time_limit_s
+       << " s per attempt; 1 thread (2-thread mean beside). Runtimes in s, "
        << "over successful attempts, including the environment field build as the thesis does (without it in its own "
        << "column). Thesis figures (i7-6700HQ) in parentheses; TrajOpt not run here (not packaged for Debian).\n\n"
        << "| Task | Method | Success | Mean | SD | Min | Max | Mean w/o field | Mean 2 threads | Joint [rad] | Left [cm] | "
