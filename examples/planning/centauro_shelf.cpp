@@ -391,8 +391,8 @@ int plan_problem_file(const ex::Options& opt, const std::filesystem::path& file,
   auto urdf = kinematics::load_urdf_file(p.robot.urdf);
   urdf = kinematics::with_acceleration_limits(urdf, p.robot.limits);
   mp::check_problem_against_model(p, urdf);
-  std::vector<std::pair<std::string, double>> locked(p.robot.locked.begin(), p.robot.locked.end());
-  const auto model = locked.empty() ? urdf : kinematics::ModelBuilder<double>(urdf).lock_joints(locked).build();
+  const auto model =
+      p.robot.locked.empty() ? urdf : kinematics::ModelBuilder<double>(urdf).lock_joints(p.robot.locked).build();
   for (int i = 0; i < model.nq(); ++i)
     check(p.robot.joints[static_cast<std::size_t>(i)] == model.joint_name(i), file.string(), ": field 'robot.joints[",
           i, "]': is '", p.robot.joints[static_cast<std::size_t>(i)], "', the planning model's joint ", i, " is '",
@@ -460,30 +460,26 @@ int plan_problem_file(const ex::Options& opt, const std::filesystem::path& file,
                 {"optimization", r.timings.optimization_s},
                 {"validation", r.timings.validation_s}}},
               {"cost_history", r.stomp.cost_history}};
-  std::ofstream path_csv(opt.out / "path.csv");
-  path_csv << "keyframe";
-  for (const auto& j : p.robot.joints) path_csv << "," << j;
-  path_csv << "\n";
-  for (Index k = 0; k < r.path.cols(); ++k) {
-    path_csv << k;
-    for (Index j = 0; j < r.path.rows(); ++j) path_csv << "," << r.path(j, k);
-    path_csv << "\n";
-  }
+  // One row per column of Q: its label (the keyframe index or the time), then the joints.
+  auto write_columns = [&](const std::string& name, const std::string& label, const MatrixXd& Q, auto row_label) {
+    std::ofstream csv(opt.out / name);
+    csv << label;
+    for (const auto& j : p.robot.joints) csv << "," << j;
+    csv << "\n";
+    for (Index k = 0; k < Q.cols(); ++k) {
+      csv << row_label(k);
+      for (Index j = 0; j < Q.rows(); ++j) csv << "," << Q(j, k);
+      csv << "\n";
+    }
+  };
+  write_columns("path.csv", "keyframe", r.path, [](Index k) { return k; });
   if (r.success) {
     const ex::PathLengths lengths = ex::path_lengths(world.robot(), r.path, 20);
     out["joint_path_rad"] = lengths.joint;
     out["tip_path_m"] = world.robot().num_frames() > 1 ? json::array({lengths.left, lengths.right})
                                                         : json::array({lengths.left});
     out["trajectory_duration_s"] = r.trajectory.duration();
-    std::ofstream traj_csv(opt.out / "trajectory.csv");
-    traj_csv << "t";
-    for (const auto& j : p.robot.joints) traj_csv << "," << j;
-    traj_csv << "\n";
-    for (Index k = 0; k < r.trajectory.size(); ++k) {
-      traj_csv << r.trajectory.times()(k);
-      for (Index j = 0; j < r.trajectory.dof(); ++j) traj_csv << "," << r.trajectory.q()(j, k);
-      traj_csv << "\n";
-    }
+    write_columns("trajectory.csv", "t", r.trajectory.q(), [&](Index k) { return r.trajectory.times()(k); });
   }
   std::ofstream(opt.out / "summary.json") << out.dump(2) << "\n";
   std::cout << (r.success ? "planned" : "FAILED") << " in " << fmt(r.timings.total_s(), 3) << " s ("
