@@ -355,6 +355,23 @@ TEST(ModelBuilder, PayloadCombinesMassCentreAndInertia) {
               testing::ThrowsMessage<Error>(HasSubstr("must be positive")));
 }
 
+TEST(ModelBuilder, ScaleLinkInertialScalesOneLinkOnly) {
+  const auto model = test::branching_tree();
+  const auto scaled = ModelBuilder<double>(model).scale_link_inertial("tool", 0.8).build();
+  for (int i = 0; i < model.num_links(); ++i) {
+    const auto& a = model.inertia(i);
+    const auto& b = scaled.inertia(i);
+    const double f = model.link_name(i) == "tool" ? 0.8 : 1.0;
+    EXPECT_DOUBLE_EQ(b.mass, f * a.mass) << model.link_name(i);
+    EXPECT_LT((b.inertia - f * a.inertia).norm(), 1e-15) << model.link_name(i);
+    EXPECT_EQ(b.com, a.com) << model.link_name(i);
+  }
+  EXPECT_THAT([&] { ModelBuilder<double>(model).scale_link_inertial("tool", 0.0); },
+              testing::ThrowsMessage<Error>(HasSubstr("factor for link 'tool' must be positive")));
+  EXPECT_THAT([&] { ModelBuilder<double>(model).scale_link_inertial("nowhere", 1.0); },
+              testing::ThrowsMessage<Error>(HasSubstr("nowhere")));
+}
+
 TEST(ModelBuilder, ChainModelKeepsTheKinematicsOfThePath) {
   const auto full = test::branching_tree();
   const auto arm = chain_model(full, "a", "tool");

@@ -287,9 +287,10 @@ void aba_core(const Model<S>& model, Data<S>& data, const Eigen::MatrixBase<DA>&
       const Vector6<S>& w = (*f_ext)[static_cast<std::size_t>(i)];
       // [f; n about the link origin] -> [n about the world origin; f]
       const Vector3<S> n_O = w.template tail<3>() + data.X_W_link[i].p.cross(w.template head<3>());
-      Vector6<S> F;
-      F << n_O, w.template head<3>();
-      data.p_articulated[i] -= F;
+      // Segment by segment: GCC 12 misreads a comma initializer of two 3-vectors here as a
+      // 4-wide load past the first one (-Warray-bounds).
+      data.p_articulated[i].template head<3>() -= n_O;
+      data.p_articulated[i].template tail<3>() -= w.template head<3>();
     }
   }
   // Pass 2: articulated inertias, leaves to root.

@@ -160,6 +160,17 @@ class ModelBuilder {
     return *this;
   }
 
+  /// Scales one link's mass and inertia by `factor` (its centre of mass stays): a model with
+  /// per-link mass errors, such as a controller's imperfect internal model.
+  ModelBuilder& scale_link_inertial(const std::string& link, S factor) {
+    check(factor > S(0) && std::isfinite(factor), "scale_link_inertial: factor for link '", link,
+          "' must be positive, got ", factor);
+    auto& in = link_spec(link).inertia;
+    in.mass *= factor;
+    in.inertia *= factor;
+    return *this;
+  }
+
   /// Locks an independent joint at `value`: it becomes fixed, its motion folded into its origin.
   /// Joints that mimic it are locked at their mimic values. A value outside the joint's limits is
   /// an error (nothing is clamped silently).
