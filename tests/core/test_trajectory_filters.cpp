@@ -201,6 +201,48 @@ TEST(JointTrajectory, FiniteDifferencesConvergeAtSecondOrder) {
               HasSubstr("needs at least 3 samples, got 2"));
 }
 
+TEST(JointTrajectory, SplineDerivativesAreExactForCubicsOnAnyGrid) {
+  // Not-a-knot splines reproduce cubics, so qd and qdd are exact at every sample, ends included.
+  Rng rng(4);
+  for (Index n : {4, 5, 9, 40}) {
+    const VectorXd t = jittered_times(rng, n, 0.05);
+    MatrixXd q(2, n);
+    for (Index k = 0; k < n; ++k) {
+      const double x = t(k);
+      q(0, k) = 0.3 - 1.2 * x + 0.7 * x * x - 2.1 * x * x * x;
+      q(1, k) = 1.5 * x * x * x + 0.2 * x;
+    }
+    JointTrajectory traj(t, q);
+    traj.spline_derivatives();
+    for (Index k = 0; k < n; ++k) {
+      const double x = t(k);
+      EXPECT_NEAR(traj.qd()(0, k), -1.2 + 1.4 * x - 6.3 * x * x, 1e-9) << "n " << n << " k " << k;
+      EXPECT_NEAR(traj.qdd()(0, k), 1.4 - 12.6 * x, 1e-8) << "n " << n << " k " << k;
+      EXPECT_NEAR(traj.qd()(1, k), 4.5 * x * x + 0.2, 1e-9) << "n " << n << " k " << k;
+      EXPECT_NEAR(traj.qdd()(1, k), 9.0 * x, 1e-8) << "n " << n << " k " << k;
+    }
+  }
+}
+
+TEST(JointTrajectory, SplineDerivativesConvergeAtFourthOrderInVelocity) {
+  auto max_error = [](Index n) {
+    VectorXd t = VectorXd::LinSpaced(n, 0.0, 2.0), q(n);
+    for (Index k = 0; k < n; ++k) q(k) = std::sin(3.0 * t(k));
+    JointTrajectory traj(t, q.transpose());
+    traj.spline_derivatives();
+    double e = 0;
+    for (Index k = 0; k < n; ++k) e = std::max(e, std::abs(traj.qd()(0, k) - 3.0 * std::cos(3.0 * t(k))));
+    return e;
+  };
+  // Not-a-knot cubic splines differentiate at O(h^3) to O(h^4) depending on the sample; halving
+  // h must cut the worst velocity error by at least 7x.
+  EXPECT_GT(max_error(41) / max_error(81), 7.0);
+  EXPECT_THAT(error_message([] {
+                JointTrajectory(VectorXd::LinSpaced(3, 0, 1), MatrixXd::Zero(1, 3)).spline_derivatives();
+              }),
+              HasSubstr("needs at least 4 samples, got 3"));
+}
+
 // ---- resampling and path length -------------------------------------------------------------
 
 TEST(JointTrajectory, ResampleOnAUniformGrid) {

@@ -123,6 +123,51 @@ class JointTrajectory {
     return JointTrajectory(std::move(t), std::move(q), std::move(qd), std::move(qdd));
   }
 
+  /// Fills qd and qdd from q by the interpolating cubic spline through the samples with
+  /// not-a-knot ends (the default of scipy.interpolate.CubicSpline): qd and qdd are the spline's
+  /// first and second derivatives at the samples, so any cubic in t is differentiated exactly.
+  /// This is how the thesis estimates the acceleration its robot cannot measure (ch. 2.5).
+  /// O(N) per joint (the not-a-knot rows are eliminated into a tridiagonal system). Needs N >= 4.
+  void spline_derivatives() {
+    const Index n = size();
+    check(n >= 4, "JointTrajectory::spline_derivatives: needs at least 4 samples, got ", n);
+    const Index m = n - 2;  // unknowns M_1 .. M_{n-2}; M_0 and M_{n-1} follow from the end rows
+    Eigen::VectorXd h = times_.tail(n - 1) - times_.head(n - 1);
+    Eigen::MatrixXd delta(dof(), n - 1);
+    for (Index i = 0; i < n - 1; ++i) delta.col(i) = (q_.col(i + 1) - q_.col(i)) / h(i);
+    Eigen::VectorXd lower(m), diag(m), upper(m);
+    Eigen::MatrixXd rhs(dof(), m);
+    for (Index k = 0; k < m; ++k) {
+      const Index i = k + 1;
+      lower(k) = h(i - 1);
+      diag(k) = 2 * (h(i - 1) + h(i));
+      upper(k) = h(i);
+      rhs.col(k) = 6 * (delta.col(i) - delta.col(i - 1));
+    }
+    // Not-a-knot: M_0 = ((h0 + h1) M_1 − h0 M_2) / h1 folded into the first row, and the mirror
+    // image into the last one.
+    diag(0) += h(0) * (h(0) + h(1)) / h(1);
+    upper(0) -= h(0) * h(0) / h(1);
+    const Index e = n - 2;  // last segment index
+    diag(m - 1) += h(e) * (h(e - 1) + h(e)) / h(e - 1);
+    lower(m - 1) -= h(e) * h(e) / h(e - 1);
+    // Thomas algorithm, all joints at once.
+    for (Index k = 1; k < m; ++k) {
+      const double w = lower(k) / diag(k - 1);
+      diag(k) -= w * upper(k - 1);
+      rhs.col(k) -= w * rhs.col(k - 1);
+    }
+    Eigen::MatrixXd M(dof(), n);
+    M.col(m) = rhs.col(m - 1) / diag(m - 1);
+    for (Index k = m - 2; k >= 0; --k) M.col(k + 1) = (rhs.col(k) - upper(k) * M.col(k + 2)) / diag(k);
+    M.col(0) = ((h(0) + h(1)) * M.col(1) - h(0) * M.col(2)) / h(1);
+    M.col(n - 1) = ((h(e - 1) + h(e)) * M.col(n - 2) - h(e) * M.col(n - 3)) / h(e - 1);
+    qd_.resize(dof(), n);
+    for (Index i = 0; i < n - 1; ++i) qd_.col(i) = delta.col(i) - h(i) * (2 * M.col(i) + M.col(i + 1)) / 6;
+    qd_.col(n - 1) = delta.col(e) + h(e) * (M.col(e) + 2 * M.col(n - 1)) / 6;
+    qdd_ = std::move(M);
+  }
+
   /// Fills qd and qdd from q by finite differences on the (possibly non-uniform) times: interior
   /// samples use the parabola through the sample and its two neighbours (second-order accurate
   /// velocity); the first and last samples use the parabola through the first / last three

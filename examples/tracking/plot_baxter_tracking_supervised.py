@@ -1,0 +1,104 @@
+"""Figures of baxter_tracking_supervised (thesis figs. 2.7 and 2.8, and the training curves).
+
+Reads example_trajectory.csv and losses.csv from the output folder given as the only argument and
+writes shoulder_yaw.png, eef_path.png and losses.png there. Simulated arm (sim/baxter.hpp).
+"""
+import csv
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+COLORS = {"Baseline": "#d62728", "FIN_f-DWH": "#1f77b4", "reference": "#333333"}
+
+
+def read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def main(out):
+    out = Path(out)
+    rows = read(out / "example_trajectory.csv")
+    by = defaultdict(list)
+    for r in rows:
+        by[r["method"]].append({k: float(v) for k, v in r.items() if k != "method"})
+
+    fig, ax = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
+    ref = by["Baseline"]
+    t = [r["t"] for r in ref]
+    ax[0][0].plot(t, [r["q_ref_s0"] for r in ref], color=COLORS["reference"], ls="--", label="reference")
+    ax[1][0].plot(t, [r["qd_ref_s0"] for r in ref], color=COLORS["reference"], ls="--", label="reference")
+    for m in ("Baseline", "FIN_f-DWH"):
+        d = by[m]
+        tm = [r["t"] for r in d]
+        ax[0][0].plot(tm, [r["q_obs_s0"] for r in d], color=COLORS[m], label=m)
+        ax[0][1].plot(tm, [r["q_ref_s0"] - r["q_obs_s0"] for r in d], color=COLORS[m], label=m)
+        ax[1][0].plot(tm, [r["qd_obs_s0"] for r in d], color=COLORS[m], label=m)
+        ax[1][1].plot(tm, [r["qd_ref_s0"] - r["qd_obs_s0"] for r in d], color=COLORS[m], label=m)
+    for a, title in zip(ax.flat, ["(a) position [rad]", "(b) position error [rad]", "(c) velocity [rad/s]",
+                                  "(d) velocity error [rad/s]"]):
+        a.set_title(title)
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    for a in ax[1]:
+        a.set_xlabel("time [s]")
+    fig.suptitle("Shoulder yaw (s0), one unseen trajectory at 1.0 rad/s - simulated Baxter (cf. thesis fig. 2.7)")
+    fig.tight_layout()
+    fig.savefig(out / "shoulder_yaw.png", dpi=120)
+    plt.close(fig)
+
+    fig = plt.figure(figsize=(11, 4.5))
+    a3 = fig.add_subplot(1, 2, 1, projection="3d")
+    a3.plot([r["x_ref"] for r in ref], [r["y_ref"] for r in ref], [r["z_ref"] for r in ref],
+            color=COLORS["reference"], ls="--", label="reference")
+    err = fig.add_subplot(1, 2, 2)
+    for m in ("Baseline", "FIN_f-DWH"):
+        d = by[m]
+        a3.plot([r["x_obs"] for r in d], [r["y_obs"] for r in d], [r["z_obs"] for r in d], color=COLORS[m], label=m)
+        e = [100 * ((r["x_ref"] - r["x_obs"]) ** 2 + (r["y_ref"] - r["y_obs"]) ** 2 + (r["z_ref"] - r["z_obs"]) ** 2) ** 0.5
+             for r in d]
+        err.plot([r["t"] for r in d], e, color=COLORS[m], label=m)
+    a3.set_xlabel("x [m]")
+    a3.set_ylabel("y [m]")
+    a3.set_zlabel("z [m]")
+    a3.set_title("(a) end-effector path")
+    a3.legend(fontsize=8)
+    err.set_title("(b) end-effector position error")
+    err.set_xlabel("time [s]")
+    err.set_ylabel("error [cm]")
+    err.grid(alpha=0.3)
+    err.legend(fontsize=8)
+    fig.suptitle("Simulated Baxter (cf. thesis fig. 2.8)")
+    fig.tight_layout()
+    fig.savefig(out / "eef_path.png", dpi=120)
+    plt.close(fig)
+
+    losses = defaultdict(lambda: ([], [], []))
+    for r in read(out / "losses.csv"):
+        e, tr, va = losses[r["model"]]
+        e.append(int(r["epoch"]))
+        tr.append(float(r["train"]))
+        va.append(float(r["validation"]))
+    models = list(losses)
+    fig, axes = plt.subplots(1, len(models), figsize=(3.2 * len(models), 3.2), squeeze=False)
+    for a, m in zip(axes[0], models):
+        e, tr, va = losses[m]
+        a.semilogy(e, tr, color="#1f77b4", label="train")
+        a.semilogy(e, va, color="#ff7f0e", label="validation")
+        a.set_title(m)
+        a.set_xlabel("epoch")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    axes[0][0].set_ylabel("MSE (standardized)")
+    fig.tight_layout()
+    fig.savefig(out / "losses.png", dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
