@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
       {{"minutes", "minutes of recorded training trajectories (0: mode default: 45 full, 10 quick, 1 smoke)", "0"},
        {"test", "unseen test trajectories at 1.0 rad/s (0: mode default: 100 full, 20 quick, 3 smoke)", "0"},
        {"payload-test", "test trajectories per payload (0: mode default: 20 full, 5 quick, 1 smoke)", "0"},
-       {"budget", "training seconds per model (0: mode default: 120 full, 30 quick, 2 smoke)", "0"},
+       {"epochs", "epoch limit of the sequence models RNN, DWH, FIN-DWH (0: mode default: 40 full, 60 quick, 3 smoke); "
+                  "static models stop by early stopping alone (patience 15)", "0"},
        {"lti-lr", "Adam learning rate of the LTI models DWH, FIN_u-DWH, FIN_f-DWH (the thesis: 1e-4, for up to 2 h)",
         "1e-3"},
        {"dataset", "load the training dataset from this file instead of recording it", ""}});
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
     const int n_test = std::stoi(opt.extra.at("test")) > 0 ? std::stoi(opt.extra.at("test")) : opt.pick(100, 20, 3);
     const int n_payload =
         std::stoi(opt.extra.at("payload-test")) > 0 ? std::stoi(opt.extra.at("payload-test")) : opt.pick(20, 5, 1);
-    const double budget = std::stod(opt.extra.at("budget")) > 0 ? std::stod(opt.extra.at("budget")) : opt.pick(120.0, 30.0, 2.0);
+    const int seq_epochs = std::stoi(opt.extra.at("epochs")) > 0 ? std::stoi(opt.extra.at("epochs")) : opt.pick(40, 60, 3);
     const double lti_lr = std::stod(opt.extra.at("lti-lr"));
     check(lti_lr > 0, "--lti-lr must be positive");
 
@@ -179,19 +180,19 @@ int main(int argc, char** argv) {
       o.learning_rate = lr;
       o.batch = batch;
       o.sequences = sequences;
-      o.time_budget_s = budget;
+      o.max_epochs = sequences ? seq_epochs : opt.pick(2000, 2000, 5);
       o.seed = rng.split(10 + stream).next_u64();
       return o;
     };
     auto report_line = [&](const std::string& name, const tracking::TrainReport& r) {
       if (terminal()) std::printf("\n");
       std::printf("  %-10s %4d epochs (best %d), validation %.4f, %.1f s%s\n", name.c_str(), r.epochs, r.best_epoch,
-                  r.best_validation, r.seconds, r.stopped_early ? ", stopped early" : ", time budget");
+                  r.best_validation, r.seconds, r.stopped_early ? ", stopped early" : ", epoch limit");
     };
     Rng init_rng = rng.split(3);
-    std::printf("training (budget %.0f s per model, Adam; MLP 2e-4 / 24, RNN 1.5e-4 / 48, FIN 1e-4 / 32, LTI models "
-                "%.0e / 32):\n",
-                budget, lti_lr);
+    std::printf("training (Adam, learning rate / batch: MLP 2e-4 / 24, RNN 1.5e-4 / 48, FIN 1e-4 / 32, LTI models "
+                "%.0e / 32; sequence models at most %d epochs, every model early-stopped with patience 15):\n",
+                lti_lr, seq_epochs);
 
     nn::Network fin(tracking::standardized(nn::make_fin<double>()));
     fin.init(init_rng);

@@ -8,12 +8,12 @@
 //     friction: its error, the largest (table 3.1), the end-effector error and the extra time;
 //   - the other joints' friction over their gains: their errors; the gains of s1, e0, e1 (well
 //     below their springs' stiffness) how much an unknown payload costs (table 2.3);
-//   - velocity_noise (0.055 rad/s): most of the velocity error of table 2.1 (Baxter's reported
-//     velocities are noisy; the simulated arm's own velocity error is about a quarter of it).
+//   - the velocity error is NOT matched: the simulated arm's is a quarter of the thesis's (it
+//     oscillates less than the real one); velocity_noise (0.005 rad/s) adds about a third of it.
 // Measured with these values (tests/sim/slow_calibration.cpp, examples/tracking), 100
 // trajectories at 1.0 rad/s against the thesis: joint position error 6.59e-2 rad per point
 // (6.90), per joint 3.28 0.76 1.01 0.51 0.36 0.35 0.32 (table 3.1: 2.75 1.13 1.07 0.66 0.51
-// 0.38 0.35), velocity 32.6e-2 rad/s (32.55), end effector 2.14 cm (2.98), extra time 0.80 s
+// 0.38 0.35), velocity 8.51e-2 rad/s (32.55), end effector 2.14 cm (2.98), extra time 0.80 s
 // (0.75); the position controller 17.95e-2 rad (15.7); payloads 0.25 / 0.5 / 1.1 kg: 6.86 /
 // 7.37 / 10.03 (7.37 / 8.01 / 10.83, 20 trajectories); 0.6 / 0.8 rad/s: 6.07 / 6.40.
 #pragma once
@@ -40,7 +40,7 @@ inline FlexibleJointParams baxter_flexible_joint_params() {
   p.internal_mass_scale.resize(7);
   p.internal_mass_scale << 1.08, 0.93, 1.05, 0.95, 1.1, 0.9, 1.05;  // the vendor model's mass errors
   p.encoder_noise = 1e-4;    // rad
-  p.velocity_noise = 0.055;  // rad/s
+  p.velocity_noise = 0.005;  // rad/s
   p.latency_s = 0.002;       // s
   p.step_s = 1e-3;
   p.dt_s = 0.05;  // the thesis's 20 Hz

@@ -165,7 +165,7 @@ struct TrainOptions {
   double l2 = 1e-6;          // λ of the L2 penalty on trainable parameters
   int patience = 15;         // epochs without a better validation loss before stopping
   int max_epochs = 100000;
-  double time_budget_s = 120.0;  // wall time, whichever comes first
+  double time_budget_s = 0.0;   // wall-time stop, s (0: none); with it the result depends on the machine
   std::uint64_t seed = 1;
 };
 
@@ -297,7 +297,7 @@ TrainReport train(nn::Network<L>& net, const SupervisedData& train_set, const Su
       report.stopped_early = true;
       break;
     }
-    if (report.seconds > opt.time_budget_s) break;
+    if (opt.time_budget_s > 0 && report.seconds > opt.time_budget_s) break;
   }
   net.params() = best;
   report.best_epoch = stopper.best_epoch();
