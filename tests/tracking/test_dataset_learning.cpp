@@ -90,7 +90,8 @@ TEST(Dataset, TruncatedCorruptForeignAndNewerFilesAreNamedErrors) {
 }
 
 TEST(Learning, StepInputsAndNextStatesFollowEquation28) {
-  const auto& r = tiny_dataset().records[0];
+  const auto ds = tiny_dataset();
+  const auto& r = ds.records[0];
   const auto x = step_inputs(r.q_r, r.qd_r, r.qdd_r);
   ASSERT_EQ(x.rows(), 12);
   ASSERT_EQ(x.cols(), 3);

@@ -224,19 +224,20 @@ class FlexibleJointArm {
     const double h = params_.step_s;
     derivative(state_, tau_m, k_[0]);
     axpy(state_, 0.5 * h, k_[0], tmp_);
+    check_stage();
     derivative(tmp_, tau_m, k_[1]);
     axpy(state_, 0.5 * h, k_[1], tmp_);
+    check_stage();
     derivative(tmp_, tau_m, k_[2]);
     axpy(state_, h, k_[2], tmp_);
+    check_stage();
     derivative(tmp_, tau_m, k_[3]);
     state_.q += h / 6 * (k_[0].q + 2 * k_[1].q + 2 * k_[2].q + k_[3].q);
     state_.qd += h / 6 * (k_[0].qd + 2 * k_[1].qd + 2 * k_[2].qd + k_[3].qd);
     state_.theta += h / 6 * (k_[0].theta + 2 * k_[1].theta + 2 * k_[2].theta + k_[3].theta);
     state_.thetad += h / 6 * (k_[0].thetad + 2 * k_[1].thetad + 2 * k_[2].thetad + k_[3].thetad);
     t_ += h;
-    check(state_.q.allFinite() && state_.qd.allFinite() && state_.theta.allFinite() && state_.thetad.allFinite(),
-          "FlexibleJointArm: the simulation diverged at t = ", t_,
-          " s (a non-finite state; step_s too large for the stiffness, or unstable gains)");
+    check_diverged(state_, t_);
   }
 
   /// Total mechanical energy: link kinetic + rotor kinetic + gravity + spring (J).
@@ -339,6 +340,14 @@ class FlexibleJointArm {
       out.thetad(i) = (tau_m(i) - tau_tmp_(i) - friction) / params_.motor_inertia(i);
     }
   }
+
+  // A diverging state is an Error before it reaches ABA (whose debug tier would assert instead).
+  static void check_diverged(const FlexibleJointState& x, double t) {
+    check(x.q.allFinite() && x.qd.allFinite() && x.theta.allFinite() && x.thetad.allFinite(),
+          "FlexibleJointArm: the simulation diverged at t = ", t,
+          " s (a non-finite state; step_s too large for the stiffness, or unstable gains)");
+  }
+  void check_stage() const { check_diverged(tmp_, t_); }
 
   static void axpy(const FlexibleJointState& x, double a, const FlexibleJointState& k, FlexibleJointState& out) {
     out.q = x.q + a * k.q;
