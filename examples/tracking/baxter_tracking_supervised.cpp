@@ -201,59 +201,39 @@ int main(int argc, char** argv) {
     report_line("FIN", fin_report);
 
     std::vector<Corrector> correctors;
-    nn::Network mlp(tracking::standardized(nn::make_mlp<double>()));
-    mlp.init(init_rng);
-    tracking::set_statistics(mlp, sx, sy);
-    {
-      Corrector c{"MLP", false, {}, 0, tracking::train(mlp, inv_tr, inv_va, sy.scale, options(2e-4, 24, false, 1), progress_for("MLP"))};
-      report_line(c.name, c.report);
-      c.command = [&](const JointTrajectory& R) { return tracking::corrected_command(mlp, false, R.q(), R.qd(), R.qdd()); };
+    // Trains one correction model on the inverted data and registers its command function.
+    auto add = [&]<class L>(const std::string& name, nn::Network<L>& net, bool sequence, double lr, Index batch,
+                            std::uint64_t stream) {
+      Corrector c{name, sequence, {}, 0,
+                  tracking::train(net, inv_tr, inv_va, sy.scale, options(lr, batch, sequence, stream), progress_for(name))};
+      report_line(name, c.report);
+      c.command = [&net, sequence](const JointTrajectory& R) {
+        return tracking::corrected_command(net, sequence, R.q(), R.qd(), R.qdd());
+      };
       correctors.push_back(std::move(c));
-    }
-    nn::Network rnn(tracking::standardized(nn::make_rnn<double>()));
-    rnn.init(init_rng);
-    tracking::set_statistics(rnn, sx, sy);
-    {
-      Corrector c{"RNN", true, {}, 0, tracking::train(rnn, inv_tr, inv_va, sy.scale, options(1.5e-4, 48, true, 2), progress_for("RNN"))};
-      report_line(c.name, c.report);
-      c.command = [&](const JointTrajectory& R) { return tracking::corrected_command(rnn, true, R.q(), R.qd(), R.qdd()); };
-      correctors.push_back(std::move(c));
-    }
+    };
+    auto prepared = [&](auto core) {
+      nn::Network net(tracking::standardized(std::move(core)));
+      net.init(init_rng);
+      tracking::set_statistics(net, sx, sy);
+      return net;
+    };
+    auto mlp = prepared(nn::make_mlp<double>());
+    add("MLP", mlp, false, 2e-4, 24, 1);
+    auto rnn = prepared(nn::make_rnn<double>());
+    add("RNN", rnn, true, 1.5e-4, 48, 2);
     // LTI blocks on absolute joint angles start from the steady state of their first input
     // (InitialState::kSteadyState): from rest they would ramp up from 0 rad.
     const auto initial = nn::InitialState::kSteadyState;
-    nn::Network dwh(tracking::standardized(nn::make_dwh<double>(42, 7, initial)));
-    dwh.init(init_rng);
-    tracking::set_statistics(dwh, sx, sy);
-    {
-      Corrector c{"DWH", true, {}, 0, tracking::train(dwh, inv_tr, inv_va, sy.scale, options(lti_lr, 32, true, 3), progress_for("DWH"))};
-      report_line(c.name, c.report);
-      c.command = [&](const JointTrajectory& R) { return tracking::corrected_command(dwh, true, R.q(), R.qd(), R.qdd()); };
-      correctors.push_back(std::move(c));
-    }
-    nn::Network fin_u(tracking::standardized(nn::make_fin_dwh<double>(42, 7, /*freeze_fin=*/false, initial)));
-    fin_u.init(init_rng);
-    tracking::set_statistics(fin_u, sx, sy);
-    {
-      Corrector c{"FIN_u-DWH", true, {}, 0,
-                  tracking::train(fin_u, inv_tr, inv_va, sy.scale, options(lti_lr, 32, true, 4), progress_for("FIN_u-DWH"))};
-      report_line(c.name, c.report);
-      c.command = [&](const JointTrajectory& R) { return tracking::corrected_command(fin_u, true, R.q(), R.qd(), R.qdd()); };
-      correctors.push_back(std::move(c));
-    }
-    nn::Network fin_f(tracking::standardized(nn::make_fin_dwh<double>(42, 7, /*freeze_fin=*/true, initial)));
-    fin_f.init(init_rng);
-    tracking::set_statistics(fin_f, sx, sy);
+    auto dwh = prepared(nn::make_dwh<double>(42, 7, initial));
+    add("DWH", dwh, true, lti_lr, 32, 3);
+    auto fin_u = prepared(nn::make_fin_dwh<double>(42, 7, /*freeze_fin=*/false, initial));
+    add("FIN_u-DWH", fin_u, true, lti_lr, 32, 4);
+    auto fin_f = prepared(nn::make_fin_dwh<double>(42, 7, /*freeze_fin=*/true, initial));
     // The trained FIN goes into the first 5,294 parameters of the FIN-DWH core, frozen.
     fin_f.params().segment(fin_f.layer().offset<1>(), fin.layer().layer<1>().param_size()) =
         fin.params().segment(fin.layer().offset<1>(), fin.layer().layer<1>().param_size());
-    {
-      Corrector c{"FIN_f-DWH", true, {}, 0,
-                  tracking::train(fin_f, inv_tr, inv_va, sy.scale, options(lti_lr, 32, true, 5), progress_for("FIN_f-DWH"))};
-      report_line(c.name, c.report);
-      c.command = [&](const JointTrajectory& R) { return tracking::corrected_command(fin_f, true, R.q(), R.qd(), R.qdd()); };
-      correctors.push_back(std::move(c));
-    }
+    add("FIN_f-DWH", fin_f, true, lti_lr, 32, 5);
     nn::save_params((opt.out / "fin_f_dwh.mgnn").string(), fin_f.layer(), fin_f.params());
     nn::save_params((opt.out / "fin.mgnn").string(), fin.layer(), fin.params());
 

@@ -124,8 +124,8 @@ TEST(Learning, InvertedDataSwapsGoalAndCommand) {
   EXPECT_EQ(inv.columns(), 3 + 4);
 }
 
-TEST(Learning, CorrectedCommandAddsTheResidualAndFiltersLongTrajectories) {
-  // A network that outputs exactly 0 (zero weights): the residual command is the reference.
+TEST(Learning, CorrectedCommandAddsTheResidualAndFiltersOnlyTheCorrection) {
+  // Zero weights: the network outputs its output statistics' mean, a constant correction.
   nn::Network net(standardized(nn::make_mlp<double>(12, 8, 8, 4)));
   net.params().setZero();
   Statistics in{Eigen::VectorXd::Zero(12), Eigen::VectorXd::Ones(12)}, out{Eigen::VectorXd::Zero(4), Eigen::VectorXd::Ones(4)};
@@ -133,20 +133,34 @@ TEST(Learning, CorrectedCommandAddsTheResidualAndFiltersLongTrajectories) {
   const Index n = 40;
   Eigen::MatrixXd q(2, n), qd(2, n), qdd = Eigen::MatrixXd::Zero(2, n);
   for (Index t = 0; t < n; ++t) {
-    q(0, t) = 0.01 * t * t;  // quadratic: Savitzky-Golay (order 2) keeps it
-    q(1, t) = (t % 2) ? 1.0 : -1.0;  // alternating: the filter flattens it
+    q(0, t) = 0.01 * t * t;
+    q(1, t) = (t % 2) ? 1.0 : -1.0;  // a reference the filter would flatten
     qd(0, t) = 0.02 * t;
-    qd(1, t) = 0.0;
+    qd(1, t) = 0.5 * q(1, t);
   }
-  const auto c = corrected_command(net, false, q, qd, qdd);
-  EXPECT_LT((c.q.row(0) - q.row(0)).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT(c.q.row(1).segment(10, 20).cwiseAbs().maxCoeff(), 0.2);  // smoothed
-  EXPECT_TRUE(c.q.col(0).isApprox(savitzky_golay(q, 21, 2).col(0)));
-  // Absolute target: the zero network commands 0 for every step after the first (unfiltered
-  // below the window).
+  // No correction: the command is the reference, untouched by the filter.
+  auto c = corrected_command(net, false, q, qd, qdd);
+  EXPECT_LT((c.q - q).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((c.qd - qd).cwiseAbs().maxCoeff(), 1e-12);
+  // A constant correction of 0.1 from step 1 on: the filtered correction (0 at step 0, then 0.1)
+  // is added to the reference; away from the start it is exactly 0.1.
+  out.mean.setConstant(0.1);
+  set_statistics(net, in, out);
+  c = corrected_command(net, false, q, qd, qdd);
+  Eigen::MatrixXd correction = Eigen::MatrixXd::Constant(2, n, 0.1);
+  correction.col(0).setZero();
+  EXPECT_LT((c.q - (q + savitzky_golay(correction, 21, 2))).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((c.q.middleCols(15, 20) - q.middleCols(15, 20)).maxCoeff(), 0.1 + 1e-9);
+  EXPECT_GT((c.q.middleCols(15, 20) - q.middleCols(15, 20)).minCoeff(), 0.1 - 1e-9);
+  // Absolute targets: the whole command is filtered ([q(0), 0.1, 0.1, ...] here).
+  Eigen::MatrixXd absolute = Eigen::MatrixXd::Constant(2, n, 0.1);
+  absolute.col(0) = q.col(0);
+  c = corrected_command(net, false, q, qd, qdd, Target::kAbsolute);
+  EXPECT_LT((c.q - savitzky_golay(absolute, 21, 2)).cwiseAbs().maxCoeff(), 1e-12);
+  // Below the window nothing is filtered.
   const auto short_c = corrected_command(net, false, q.leftCols(10), qd.leftCols(10), qdd.leftCols(10), Target::kAbsolute);
   EXPECT_EQ(short_c.q.col(0), q.col(0));
-  EXPECT_TRUE(short_c.q.rightCols(9).isZero());
+  EXPECT_TRUE(short_c.q.rightCols(9).isConstant(0.1));
 }
 
 TEST(Learning, ErrorsNameTheProblem) {

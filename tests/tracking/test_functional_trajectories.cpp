@@ -139,6 +139,20 @@ TEST(Execution, MetricsMatchHandComputedValuesAndTheExtraTimeCountsPeriods) {
   EXPECT_NEAR(joint_errors(q_r, qd_r, ex.q, qd_o).joint_vel, 0.1, 1e-12);
 }
 
+TEST(Execution, TheExtraTimeHoldsTheGoalNotTheLastCorrectedCommand) {
+  Eigen::MatrixXd q_r(2, 3), qd_r = Eigen::MatrixXd::Zero(2, 3);
+  q_r << 0, 0.1, 0.3, 1, 1, 1;
+  Eigen::MatrixXd q_c = q_r;
+  q_c(0, 2) = 0.35;  // a correction that overshoots the goal by 0.05 rad
+  DelayPlant plant;
+  Rng rng(1);
+  PlantObservation obs(2);
+  Execution ex;
+  execute(plant, rng, q_r, q_c, qd_r, {}, ex, obs);
+  EXPECT_TRUE(ex.reached_goal);  // holding 0.35 would never come within 0.01 rad of 0.3
+  EXPECT_NEAR(ex.extra_time_s, 0.10, 1e-12);  // 0.35 arrives, then the goal one period later
+}
+
 TEST(Execution, EefErrorIsTheMeanToolDistance) {
   const auto& m = baxter_left();
   kinematics::Data<double> data(m);

@@ -2,9 +2,10 @@
 //
 // execute(): the plant starts at rest at the reference's first point, receives the command
 // columns 1..N-1 one per control period (the command is the reference itself for the baseline,
-// or a corrected one), and then keeps receiving the last command at zero velocity until every
-// joint is within `goal_tolerance` of the reference's last point; that wait is the "extra time
-// to reach the final point" of table 2.2 (capped at max_extra_s; then `reached_goal` is false).
+// or a corrected one), and then receives the reference's last point at zero velocity until every
+// joint is within `goal_tolerance` of it; that wait is the "extra time to reach the final point"
+// of table 2.2 (capped at max_extra_s; then `reached_goal` is false). The goal, not the last
+// corrected command, is held: a correction is meant for the motion, not for the standstill.
 //
 // Metrics (eq. 2.9-2.11), over the N points of the reference and the observation at the same
 // times: e_q = (1/N) Σ_n Σ_m |q_r(t_n, m) − q_o(t_n, m)|, e_q̇ likewise, and
@@ -59,7 +60,7 @@ void execute(P& plant, Rng& rng, const Eigen::Ref<const Eigen::MatrixXd>& q_refe
   out.extra_time_s = 0.0;
   out.reached_goal = (observed.q - q_reference.col(n - 1)).cwiseAbs().maxCoeff() <= options.goal_tolerance;
   while (!out.reached_goal && out.extra_time_s + 1e-9 < options.max_extra_s) {
-    plant.command(q_command.col(n - 1), zero, observed);
+    plant.command(q_reference.col(n - 1), zero, observed);
     out.extra_time_s += plant.dt();
     out.reached_goal = (observed.q - q_reference.col(n - 1)).cwiseAbs().maxCoeff() <= options.goal_tolerance;
   }

@@ -10,8 +10,9 @@
 //   observation (what was achieved, taken as the goal), y(t) = [q_r(t+1); q̇_r(t+1)] (what was
 //   commanded to achieve it).
 // At run time the corrected command for t+1 is the model's output on x built from the desired
-// reference; the command sequence is then smoothed by the zero-phase Savitzky-Golay filter
-// (window 21, order 2) per joint, positions and velocities, before it goes to the plant.
+// reference; the correction (the command less the reference) is then smoothed by the zero-phase
+// Savitzky-Golay filter (window 21, order 2) per joint, positions and velocities, before the
+// command goes to the plant.
 //
 // Every model is wrapped as Standardize -> core -> Unstandardize with statistics fitted on the
 // training set's inputs and targets, so it is saved with its normalization (nn/standardize.hpp).
@@ -317,7 +318,8 @@ Eigen::MatrixXd predict(const nn::Network<L>& net, const Eigen::MatrixXd& x, boo
 
 /// The command a correction model gives for a desired reference (dof x N each): column 0 is the
 /// reference's start, columns 1..N-1 the model's output, then the Savitzky-Golay filter
-/// (window 21, order 2; skipped when the trajectory is shorter than the window) per joint.
+/// (window 21, order 2; skipped when the trajectory is shorter than the window) per joint: on the
+/// correction (command − reference) for residual models, on the whole command for absolute ones.
 struct Command {
   Eigen::MatrixXd q, qd;
 };
@@ -338,8 +340,16 @@ Command corrected_command(const nn::Network<L>& net, bool sequence, const Eigen:
   c.q.rightCols(n - 1) = y.topRows(m);
   c.qd.rightCols(n - 1) = y.bottomRows(m);
   if (n >= window) {
-    c.q = savitzky_golay(c.q, window, order);
-    c.qd = savitzky_golay(c.qd, window, order);
+    if (target == Target::kResidual) {
+      // Only the correction is smoothed: filtering the whole command would also round the
+      // reference's own velocity corners (on Baxter's trapezoid-timed references the filter
+      // alone raised the velocity error by a third and the extra time from 0.51 to 0.72 s).
+      c.q = q_r + savitzky_golay(c.q - q_r, window, order);
+      c.qd = qd_r + savitzky_golay(c.qd - qd_r, window, order);
+    } else {
+      c.q = savitzky_golay(c.q, window, order);
+      c.qd = savitzky_golay(c.qd, window, order);
+    }
   }
   return c;
 }
