@@ -19,10 +19,12 @@
 // drifts by 5e-5 J over 2 s while several J move between gravity and the springs (tests/sim).
 //
 // Inner controller at params.step_s, a model of a vendor's joint controller:
-//   kInverseDynamics:  τ_m = M̂(q_d) q̈_d + ĥ(q_d, q̇_d) + Kp (q_d − q̃) + Kd (q̇_d − q̃̇)
-//   kPosition:         τ_m = ĝ(q̃) + Kp (q_d − q̃) − Kd q̃̇
+//   kInverseDynamics:  τ_m = M̂(q_d) q̈_d + ĥ(q_d, q̇_d) + Kp (q_d − q̃) + Kd (q̇_d − θ̇)
+//   kPosition:         τ_m = ĝ(q̃) + Kp (q_d − q̃) − Kd θ̇
 // M̂, ĥ, ĝ come from an internal rigid model that knows no springs, no payload and carries
-// per-link mass errors (params.internal_mass_scale); q̃ is the encoder reading (with noise).
+// per-link mass errors (params.internal_mass_scale); q̃ is the link encoder reading (with noise).
+// The damping acts on the motor rate θ̇ (collocated): on the link rate, through the spring, the
+// loop went unstable at useful gains.
 // References arrive once per command period dt (20 Hz in the thesis) as a joint position and
 // velocity to reach at the end of the period; the controller follows the cubic Hermite
 // interpolant from the previous reference to the new one (which gives q̈_d), delayed by
