@@ -74,9 +74,7 @@ struct MethodResult {
 // One trained correction model behind a uniform call.
 struct Corrector {
   std::string name;
-  bool sequence = false;
   std::function<tracking::Command(const JointTrajectory&)> command;
-  double train_s = 0;
   tracking::TrainReport report;
 };
 
@@ -204,8 +202,7 @@ int main(int argc, char** argv) {
     // Trains one correction model on the inverted data and registers its command function.
     auto add = [&]<class L>(const std::string& name, nn::Network<L>& net, bool sequence, double lr, Index batch,
                             std::uint64_t stream) {
-      Corrector c{name, sequence, {}, 0,
-                  tracking::train(net, inv_tr, inv_va, sy.scale, options(lr, batch, sequence, stream), progress_for(name))};
+      Corrector c{name, {}, tracking::train(net, inv_tr, inv_va, sy.scale, options(lr, batch, sequence, stream), progress_for(name))};
       report_line(name, c.report);
       c.command = [&net, sequence](const JointTrajectory& R) {
         return tracking::corrected_command(net, sequence, R.q(), R.qd(), R.qdd());

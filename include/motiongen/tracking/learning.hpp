@@ -88,30 +88,31 @@ struct SupervisedData {
   }
 };
 
-/// FIN's data: reference in, observed next state out.
-inline SupervisedData forward_data(const TrackingDataset& ds, std::span<const Index> records,
-                                   Target target = Target::kResidual) {
+namespace detail {
+// x from one side of each record (eq. 2.8), y the other side's next state.
+inline SupervisedData paired_data(const TrackingDataset& ds, std::span<const Index> records, bool inverted,
+                                  Target target) {
   SupervisedData d;
   for (Index k : records) {
     const auto& r = ds.records.at(static_cast<std::size_t>(k));
-    d.x.push_back(step_inputs(r.q_r, r.qd_r, r.qdd_r));
-    d.y.push_back(next_states(r.q_o, r.qd_o));
+    d.x.push_back(inverted ? step_inputs(r.q_o, r.qd_o, r.qdd_o) : step_inputs(r.q_r, r.qd_r, r.qdd_r));
+    d.y.push_back(inverted ? next_states(r.q_r, r.qd_r) : next_states(r.q_o, r.qd_o));
     if (target == Target::kResidual) d.y.back() -= input_next_states(d.x.back());
   }
   return d;
+}
+}  // namespace detail
+
+/// FIN's data: reference in, observed next state out.
+inline SupervisedData forward_data(const TrackingDataset& ds, std::span<const Index> records,
+                                   Target target = Target::kResidual) {
+  return detail::paired_data(ds, records, false, target);
 }
 
 /// The inverted data of the correction models: observation in (as the goal), reference out.
 inline SupervisedData inverted_data(const TrackingDataset& ds, std::span<const Index> records,
                                     Target target = Target::kResidual) {
-  SupervisedData d;
-  for (Index k : records) {
-    const auto& r = ds.records.at(static_cast<std::size_t>(k));
-    d.x.push_back(step_inputs(r.q_o, r.qd_o, r.qdd_o));
-    d.y.push_back(next_states(r.q_r, r.qd_r));
-    if (target == Target::kResidual) d.y.back() -= input_next_states(d.x.back());
-  }
-  return d;
+  return detail::paired_data(ds, records, true, target);
 }
 
 /// Mean and standard deviation of each row over every column of every sequence.
