@@ -4,7 +4,8 @@
 //     this shape with n_b = 3 (dynoNet-notes 3), so n_b = 3 is measured too;
 //   * MLP 42 -> 64 -> 32 -> 14 forward + backward, batch 32;
 //   * one Adam step on the FIN-DWH parameter vector (13,380 parameters);
-//   * FIN-DWH inference for one 90-step trajectory (thesis: 0.085 s on an i7-6700HQ).
+//   * FIN-DWH inference for one 90-step trajectory (thesis: 0.085 s on an i7-6700HQ);
+//   * the core's multiply-add peak (BM_FmaPeak), the yardstick for the kernels' MAC/s counters.
 #include <benchmark/benchmark.h>
 
 #include "motiongen/nn/models.hpp"
@@ -23,6 +24,30 @@ MatrixX<S> pool(Index rows, Index cols, std::uint64_t seed) {
   rng.fill_normal(m);
   return m;
 }
+
+// One core's multiply-add peak, measured rather than assumed: independent FMA chains on 32-byte
+// vectors, enough of them to hide the FMA latency, counted as scalar multiply-adds per second.
+template <class S>
+void BM_FmaPeak(benchmark::State& state) {
+  using P = nn::detail::LanePack<S>;
+  using V = typename P::V;
+  constexpr int kChains = 12, kInner = 4096;
+  V acc[kChains];
+  for (int k = 0; k < kChains; ++k) acc[k] = P::splat(S(1) + S(k) * S(1e-3));
+  V m = P::splat(S(0.9999)), c = P::splat(S(1e-4));
+  benchmark::DoNotOptimize(m);
+  benchmark::DoNotOptimize(c);
+  for (auto _ : state) {
+    for (int r = 0; r < kInner; ++r)
+      for (int k = 0; k < kChains; ++k) acc[k] = acc[k] * m + c;
+    benchmark::DoNotOptimize(acc);
+  }
+  state.counters["MAC/s"] = benchmark::Counter(
+      static_cast<double>(kInner) * kChains * P::kPer * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FmaPeak<float>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FmaPeak<double>)->Unit(benchmark::kMicrosecond);
 
 template <class S>
 void BM_LtiForwardBackward(benchmark::State& state) {

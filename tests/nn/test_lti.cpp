@@ -71,21 +71,36 @@ VectorX<double> stable_coefficients(const Lti<double>& l, std::uint64_t seed) {
 struct Config {
   Index in, out, nb, na, nk;
 };
-const Config kConfigs[] = {{1, 1, 1, 0, 0}, {1, 1, 2, 2, 0}, {3, 2, 3, 2, 1}, {2, 4, 4, 3, 2}, {2, 3, 2, 1, 0}, {4, 2, 1, 4, 3}};
+// Orders with compile-time kernels ((2,2), (3,2), (4,3), (2,1), (1,1)) and run-time ones
+// ((1,0), (1,4), (5,2)); see nn/lti_kernels.hpp.
+const Config kConfigs[] = {{1, 1, 1, 0, 0}, {1, 1, 2, 2, 0}, {3, 2, 3, 2, 1}, {2, 4, 4, 3, 2},
+                           {2, 3, 2, 1, 0}, {4, 2, 1, 4, 3}, {2, 3, 1, 1, 1}, {1, 2, 5, 2, 0}};
+using Lanes = Lti<double>::Lanes;
+// Both lane mappings (batch lanes pad a batch to 8 doubles, output lanes pad the outputs), on a
+// batch smaller than one lane group and on one that needs a partial second group (B = 19), and
+// outputs past one group (O = 20).
+const Lanes kLanes[] = {Lanes::kAuto, Lanes::kBatch, Lanes::kOutputs};
 
 TEST(Lti, ForwardMatchesDirectFormIir) {
-  for (const auto& cf : kConfigs)
-    for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState}) {
-      const Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
-      const Shape s{12, 3};
-      const VectorX<double> c = stable_coefficients(l, 3);
-      const MatrixX<double> x = random_input(cf.in, s.cols(), 4);
-      auto ws = l.make_workspace(s);
-      MatrixX<double> y(cf.out, s.cols());
-      l.forward(c, x, y, ws);
-      const MatrixX<double> ref = reference_forward(l, c, x, s, ic == InitialState::kSteadyState);
-      EXPECT_LT((y - ref).norm(), 1e-12 * (1 + ref.norm())) << l.describe();
-    }
+  std::vector<Config> configs(std::begin(kConfigs), std::end(kConfigs));
+  configs.push_back({3, 20, 2, 2, 0});
+  for (const auto& cf : configs)
+    for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState})
+      for (Lanes lanes : kLanes)
+        for (Shape s : {Shape{12, 3}, Shape{9, 19}, Shape{15, 1}}) {
+          Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
+          l.set_lanes(lanes);
+          const VectorX<double> c = stable_coefficients(l, 3);
+          const MatrixX<double> x = random_input(cf.in, s.cols(), 4);
+          auto ws = l.make_workspace(s);
+          EXPECT_EQ(ws.output_lanes, lanes == Lanes::kOutputs ||
+                                         (lanes == Lanes::kAuto && cf.out * ((s.batch + 7) / 8 * 8) > s.batch * ((cf.out + 7) / 8 * 8)));
+          MatrixX<double> y(cf.out, s.cols());
+          l.forward(c, x, y, ws);
+          const MatrixX<double> ref = reference_forward(l, c, x, s, ic == InitialState::kSteadyState);
+          EXPECT_LT((y - ref).norm(), 1e-12 * (1 + ref.norm()))
+              << l.describe() << " B=" << s.batch << " output lanes " << ws.output_lanes;
+        }
 }
 
 TEST(Lti, SteadyStateMeansConstantInputGivesConstantOutput) {
@@ -115,32 +130,42 @@ TEST(Lti, SteadyStateMeansConstantInputGivesConstantOutput) {
 TEST(Lti, GradientsMatchFiniteDifferences) {
   double worst = 0.0;
   for (const auto& cf : kConfigs)
-    for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState}) {
-      const Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
-      const Shape s{7, 3};
-      const VectorX<double> c = stable_coefficients(l, 8);
-      const auto e = gradient_errors(l, s, c, random_input(cf.in, s.cols(), 9));
-      EXPECT_LT(e.params, 1e-6) << l.describe();
-      EXPECT_LT(e.input, 1e-6) << l.describe();
-      worst = std::max({worst, e.params, e.input});
-    }
+    for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState})
+      for (Lanes lanes : {Lanes::kBatch, Lanes::kOutputs})
+        for (Shape s : {Shape{7, 3}, Shape{5, 10}}) {
+          Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
+          l.set_lanes(lanes);
+          const VectorX<double> c = stable_coefficients(l, 8);
+          const auto e = gradient_errors(l, s, c, random_input(cf.in, s.cols(), 9));
+          EXPECT_LT(e.params, 1e-6) << l.describe() << " B=" << s.batch;
+          EXPECT_LT(e.input, 1e-6) << l.describe() << " B=" << s.batch;
+          worst = std::max({worst, e.params, e.input});
+        }
   RecordProperty("worst_relative_error", std::to_string(worst));
   std::printf("[lti] worst gradient relative error %.3g\n", worst);
 }
 
 TEST(Lti, InputGradientSlice) {
-  const Lti<double> l(5, 3, 2, 2, 1, InitialState::kSteadyState);
-  const VectorX<double> c = stable_coefficients(l, 2);
-  const Shape s{10, 4};
-  const MatrixX<double> x = random_input(5, s.cols(), 3);
-  auto ws = l.make_workspace(s);
-  MatrixX<double> y(3, s.cols());
-  l.forward(c, x, y, ws);
-  const MatrixX<double> dy = random_input(3, s.cols(), 4);
-  MatrixX<double> full(5, s.cols()), part(2, s.cols());
-  l.backward(c, ws, dy, full, 0, no_param_grad<double>());
-  l.backward(c, ws, dy, part, 2, no_param_grad<double>());
-  EXPECT_LT((full.middleRows(2, 2) - part).norm(), 1e-13);
+  for (Lanes lanes : {Lanes::kBatch, Lanes::kOutputs}) {
+    Lti<double> l(5, 3, 2, 2, 1, InitialState::kSteadyState);
+    l.set_lanes(lanes);
+    const VectorX<double> c = stable_coefficients(l, 2);
+    const Shape s{10, 4};
+    const MatrixX<double> x = random_input(5, s.cols(), 3);
+    auto ws = l.make_workspace(s);
+    MatrixX<double> y(3, s.cols());
+    l.forward(c, x, y, ws);
+    const MatrixX<double> dy = random_input(3, s.cols(), 4);
+    MatrixX<double> full(5, s.cols()), part(2, s.cols());
+    l.backward(c, ws, dy, full, 0, no_param_grad<double>());
+    l.backward(c, ws, dy, part, 2, no_param_grad<double>());
+    EXPECT_LT((full.middleRows(2, 2) - part).norm(), 1e-13);
+    // The parameter gradient alone equals the one computed together with the input gradient.
+    VectorX<double> g1 = VectorX<double>::Zero(c.size()), g2 = VectorX<double>::Zero(c.size());
+    l.backward(c, ws, dy, no_input_grad<double>(), 0, g1);
+    l.backward(c, ws, dy, full, 0, g2);
+    EXPECT_LT((g1 - g2).norm(), 1e-13 * (1 + g1.norm()));
+  }
 }
 
 TEST(Lti, InitializationIsDynoNets) {
@@ -223,6 +248,12 @@ TEST(Lti, ForwardBackwardAllocateNothingAndFloatAgrees) {
   const MatrixX<float> xf = x.cast<float>();
   lf.forward(cf, xf, yf, wsf);
   EXPECT_LT((yf.cast<double>() - y).norm() / y.norm(), 1e-5);
+  // Float's gradients agree with double's to float precision (the kernels accumulate in S).
+  MatrixX<float> dxf(56, s.cols());
+  VectorX<float> gf = VectorX<float>::Zero(c.size());
+  lf.backward(cf, wsf, dy.cast<float>(), dxf, 0, gf);
+  EXPECT_LT((gf.cast<double>() - g).norm() / g.norm(), 1e-4);
+  EXPECT_LT((dxf.cast<double>() - dx).norm() / dx.norm(), 1e-5);
 }
 
 }  // namespace

@@ -104,6 +104,40 @@ TEST(Optimizer, AdamFirstStepsByHand) {
   EXPECT_THROW(adam.step(p, VectorX<double>::Ones(3), 0.1), Error);
 }
 
+// The vectorized step against the textbook per-element form (Kingma & Ba, alg. 1, with coupled
+// L2 or decoupled decay and a trainable mask), over several steps and odd sizes.
+TEST(Optimizer, AdamMatchesPerElementReference) {
+  for (bool decoupled : {false, true})
+    for (Index n : {1, 7, 37}) {
+      Adam<double>::Options o;
+      o.weight_decay = 0.03;
+      o.decoupled = decoupled;
+      Adam<double> adam(n, o);
+      Rng rng(11);
+      VectorX<double> p(n), m = VectorX<double>::Zero(n), v = VectorX<double>::Zero(n), mask(n);
+      rng.fill_normal(p);
+      for (Index k = 0; k < n; ++k) mask(k) = k % 3 == 1 ? 0.0 : 1.0;
+      VectorX<double> ref = p;
+      for (int t = 1; t <= 6; ++t) {
+        VectorX<double> g(n);
+        rng.fill_normal(g);
+        const double lr = 1e-2 * t;
+        adam.step(p, g, lr, t % 2 == 0 ? &mask : nullptr);
+        for (Index k = 0; k < n; ++k) {
+          if (t % 2 == 0 && mask(k) == 0.0) continue;
+          double gk = g(k);
+          if (decoupled) ref(k) -= lr * 0.03 * ref(k);
+          else gk += 0.03 * ref(k);
+          m(k) = 0.9 * m(k) + 0.1 * gk;
+          v(k) = 0.999 * v(k) + 0.001 * gk * gk;
+          const double mh = m(k) / (1 - std::pow(0.9, t)), vh = v(k) / (1 - std::pow(0.999, t));
+          ref(k) -= lr * mh / (std::sqrt(vh) + 1e-8);
+        }
+        EXPECT_LT((p - ref).cwiseAbs().maxCoeff(), 1e-12) << "n=" << n << " step " << t;
+      }
+    }
+}
+
 TEST(Optimizer, ClippingAndSchedules) {
   VectorX<double> g(2);
   g << 3.0, 4.0;

@@ -8,8 +8,10 @@
 // a[o][i][j-1] (O x I x n_a), so dynoNet's b_coeff/a_coeff tensors flatten into it unchanged.
 // Initialization as dynoNet: every coefficient ~ U(-0.01, 0.01) (poles near the origin).
 //
-// Forward: the difference equation over time, vectorized across the B sequences of a time-major
-// batch. Initial state: at rest (dynoNet), or at steady state for each sequence's first input
+// Forward: the difference equation over time, one lane group of 16 floats (8 doubles) at a time
+// (nn/lti_kernels.hpp): lanes are 16 sequences of the batch for one pair, or, when that fills
+// fewer lanes (one long record, single-trajectory inference), 16 outputs of one input for one
+// sequence. Each group's rest response is kept for backward. Initial state: at rest (dynoNet), or at steady state for each sequence's first input
 // value (the input is taken as constant u[0] before t = 0, so a constant input gives a constant
 // output from the first step; tracking feeds absolute joint angles). With u0 the first input,
 //   y_oi = g_oi u0 + G_oi,rest (u - u0),  g_oi = G_oi(1) = sum(b) / (1 + sum(a)).
@@ -33,6 +35,7 @@
 
 #include "motiongen/nn/compose.hpp"
 #include "motiongen/nn/layer.hpp"
+#include "motiongen/nn/lti_kernels.hpp"
 
 namespace motiongen::nn {
 
@@ -93,16 +96,27 @@ class Lti {
  public:
   using Scalar = S;
 
+  /// How lanes of the vectorized kernels map to the batch (lti_kernels.hpp): kAuto picks the
+  /// mapping that fills more lanes for the workspace's shape; the others force one (tests,
+  /// benchmarks). Results agree to rounding whichever is used.
+  enum class Lanes { kAuto, kBatch, kOutputs };
+
   struct Workspace {
     Index steps = 0, batch = 0;
-    MatrixX<S> u;       // (T*B) x I: the input, one contiguous column per channel
+    bool output_lanes = false;  // lanes = outputs of one input (else: sequences of one pair)
+    Index bp = 0;               // batch padded to whole lane groups (batch lanes)
+    Index op = 0;               // outputs padded to whole lane groups (output lanes)
+    MatrixX<S> w;       // input minus base: (T*bp) x I (batch lanes) or (T*B) x I (output lanes)
     MatrixX<S> base;    // B x I: first input value per sequence (steady state) or 0 (rest)
-    MatrixX<S> ycomp;   // (T*B) x (O*I): each pair's rest response to u - base
-    MatrixX<S> yt;      // (T*B) x O
     MatrixX<S> gain;    // O x I steady-state gains
-    MatrixX<S> dyt;     // (T*B) x O
-    VectorX<S> z;       // T*B: adjoint of one pair
-    MatrixX<S> dut;     // (T*B) x I
+    MatrixX<S> offset;  // B x O: steady-state output offset sum_i g_oi u0_i
+    VectorX<S> ycomp;   // every lane group's rest response, T x lanes each (read by backward)
+    MatrixX<S> yacc;    // summed output: (T*bp) x O (batch lanes) or op x (T*B) (output lanes)
+    MatrixX<S> dyl;     // dL/dy in yacc's layout (padding stays zero)
+    MatrixX<S> du;      // dL/dw in w's layout
+    VectorX<S> z;       // adjoint scratch of one group: (T + padding) x lanes
+    VectorX<S> lb, la;  // coefficient lanes of one group: n_b x lanes, n_a x lanes
+    VectorX<S> gb, ga;  // gradient lanes of one group
     MatrixX<S> dbase;   // B x I
     MatrixX<S> sum_dy;  // B x O: dL/dy summed over time (steady-state gain path)
     bool has_forward = false;
@@ -169,21 +183,47 @@ class Lti {
     return s + ")";
   }
 
+  /// Forces a lane mapping (see Lanes); returns *this.
+  Lti& set_lanes(Lanes lanes) {
+    lanes_ = lanes;
+    return *this;
+  }
+  [[nodiscard]] Lanes lanes() const { return lanes_; }
+
   [[nodiscard]] Workspace make_workspace(Shape s) const {
-    const Index n = s.cols();
+    constexpr Index L = detail::kLanes<S>;
+    const Index T = s.steps, B = s.batch, n = s.cols();
+    auto round_up = [](Index v) { return (v + L - 1) / L * L; };
     Workspace ws;
-    ws.steps = s.steps;
-    ws.batch = s.batch;
-    ws.u.resize(n, in_);
-    ws.base = MatrixX<S>::Zero(s.batch, in_);
-    ws.ycomp.resize(n, out_ * in_);
-    ws.yt.resize(n, out_);
+    ws.steps = T;
+    ws.batch = B;
+    ws.bp = round_up(B);
+    ws.op = round_up(out_);
+    // Output lanes when they fill more of each vector than batch lanes would.
+    ws.output_lanes = lanes_ == Lanes::kOutputs ||
+                      (lanes_ == Lanes::kAuto && out_ * ws.bp > B * ws.op);
+    const Index rows = ws.output_lanes ? n : T * ws.bp;
+    ws.w = MatrixX<S>::Zero(rows, in_);
+    ws.du = MatrixX<S>::Zero(rows, in_);
+    ws.base = MatrixX<S>::Zero(B, in_);
     ws.gain = MatrixX<S>::Zero(out_, in_);
-    ws.dyt.resize(n, out_);
-    ws.z.resize(n);
-    ws.dut.resize(n, in_);
-    ws.dbase.resize(s.batch, in_);
-    ws.sum_dy.resize(s.batch, out_);
+    ws.offset = MatrixX<S>::Zero(B, out_);
+    const Index groups = ws.output_lanes ? in_ * (ws.op / L) * B : out_ * in_ * (ws.bp / L);
+    ws.ycomp.resize(groups * T * L);
+    if (ws.output_lanes) {
+      ws.yacc = MatrixX<S>::Zero(ws.op, n);
+      ws.dyl = MatrixX<S>::Zero(ws.op, n);
+    } else {
+      ws.yacc = MatrixX<S>::Zero(T * ws.bp, out_);
+      ws.dyl = MatrixX<S>::Zero(T * ws.bp, out_);
+    }
+    ws.z.resize((T + detail::lti_z_padding(nb_, na_, nk_)) * L);
+    ws.lb.resize(nb_ * L);
+    ws.la.resize(std::max<Index>(na_, 1) * L);
+    ws.gb.resize(nb_ * L);
+    ws.ga.resize(std::max<Index>(na_, 1) * L);
+    ws.dbase.resize(B, in_);
+    ws.sum_dy.resize(B, out_);
     return ws;
   }
 
@@ -194,14 +234,13 @@ class Lti {
   void trainable(ParamsOut<S> m) const { m.setOnes(); }
 
   void forward(ParamsIn<S> p, ConstMatRef<S> x, MatRef<S> y, Workspace& ws) const {
-    const Index n = ws.steps * ws.batch;
+    constexpr Index L = detail::kLanes<S>;
+    const Index T = ws.steps, B = ws.batch, n = T * B;
     detail::check_forward<S>("Lti", in_, out_, param_size(), n, p, x, y);
     const S* c = coeffs(p);
-    const Index T = ws.steps, B = ws.batch;
-    ws.u = x.transpose();
     const bool steady = initial_ == InitialState::kSteadyState;
     if (steady) {
-      ws.base = ws.u.topRows(B);
+      ws.base = x.leftCols(B).transpose();
       for (Index o = 0; o < out_; ++o)
         for (Index i = 0; i < in_; ++i) {
           S sb = 0, sa = 1;
@@ -211,29 +250,73 @@ class Lti {
                 "): 1 + sum(a) = ", static_cast<double>(sa), " (a pole at 1, e.g. an integrator, has no steady state)");
           ws.gain(o, i) = sb / sa;
         }
+      ws.offset.noalias() = ws.base * ws.gain.transpose();
     }
-    for (Index o = 0; o < out_; ++o)
+    // w = u - u0 in the kernels' layout (rows t * stride + b; padded lanes stay zero).
+    const Index stride = ws.output_lanes ? B : ws.bp;
+    {
+      const S* xd = x.data();
+      const Index ld = x.outerStride();
       for (Index i = 0; i < in_; ++i) {
-        const S* bc = c + b_index(o, i, 0);
-        const S* ac = c + a_index(o, i, 0);
-        S* yc = ws.ycomp.col(o * in_ + i).data();
-        // B = 1 (one long record, e.g. EMPS) gets a compile-time batch so the inner loops vanish.
-        if (B == 1) filter_pair<1>(bc, ac, ws.u.col(i).data(), ws.base.col(i).data(), yc, T, 1, steady);
-        else filter_pair<0>(bc, ac, ws.u.col(i).data(), ws.base.col(i).data(), yc, T, B, steady);
-      }
-    for (Index o = 0; o < out_; ++o) {
-      auto yo = ws.yt.col(o);
-      yo = ws.ycomp.col(o * in_);
-      for (Index i = 1; i < in_; ++i) yo += ws.ycomp.col(o * in_ + i);
-      if (steady)
+        S* wc = ws.w.col(i).data();
+        const S* u0 = ws.base.col(i).data();
         for (Index t = 0; t < T; ++t)
-          for (Index i = 0; i < in_; ++i) yo.segment(t * B, B) += ws.gain(o, i) * ws.base.col(i);
+          for (Index b = 0; b < B; ++b) wc[t * stride + b] = xd[(t * B + b) * ld + i] - u0[b];
+      }
     }
-    y = ws.yt.transpose();
+    ws.yacc.setZero();
+    S* lb = ws.lb.data();
+    S* la = ws.la.data();
+    if (!ws.output_lanes) {
+      const auto k = detail::LtiKernels<S, false>::pick(nb_, na_);
+      const Index C = ws.bp / L;
+      for (Index o = 0; o < out_; ++o)
+        for (Index i = 0; i < in_; ++i) {
+          broadcast_lanes(c, o, i, lb, la);
+          for (Index g = 0; g < C; ++g) {
+            const S* in = ws.w.col(i).data() + g * L;
+            S* out = ws.ycomp.data() + ((o * in_ + i) * C + g) * T * L;
+            S* acc = ws.yacc.col(o).data() + g * L;
+            if (k.fwd) k.fwd(T, nk_, lb, la, in, ws.bp, out, L, acc, ws.bp);
+            else detail::lti_forward_generic<S, false>(T, nb_, na_, nk_, lb, la, in, ws.bp, out, L, acc, ws.bp);
+          }
+        }
+      S* yd = y.data();
+      const Index ld = y.outerStride();
+      for (Index o = 0; o < out_; ++o) {
+        const S* yc = ws.yacc.col(o).data();
+        const S* off = ws.offset.col(o).data();
+        for (Index t = 0; t < T; ++t)
+          for (Index b = 0; b < B; ++b) yd[(t * B + b) * ld + o] = yc[t * ws.bp + b] + off[b];
+      }
+    } else {
+      const auto k = detail::LtiKernels<S, true>::pick(nb_, na_);
+      const Index G = ws.op / L;
+      for (Index i = 0; i < in_; ++i)
+        for (Index g = 0; g < G; ++g) {
+          output_lanes(c, g * L, i, lb, la);
+          for (Index b = 0; b < B; ++b) {
+            const S* in = ws.w.col(i).data() + b;
+            S* out = ws.ycomp.data() + ((i * G + g) * B + b) * T * L;
+            S* acc = ws.yacc.data() + b * ws.op + g * L;
+            if (k.fwd) k.fwd(T, nk_, lb, la, in, B, out, L, acc, B * ws.op);
+            else detail::lti_forward_generic<S, true>(T, nb_, na_, nk_, lb, la, in, B, out, L, acc, B * ws.op);
+          }
+        }
+      S* yd = y.data();
+      const Index ld = y.outerStride();
+      for (Index t = 0; t < T; ++t)
+        for (Index b = 0; b < B; ++b) {
+          const S* ya = ws.yacc.data() + (t * B + b) * ws.op;
+          S* yo = yd + (t * B + b) * ld;
+          for (Index o = 0; o < out_; ++o) yo[o] = ya[o] + ws.offset(b, o);
+        }
+    }
     ws.has_forward = true;
   }
 
   void backward(ParamsIn<S> p, Workspace& ws, ConstMatRef<S> dy, MatRef<S> dx, Index dx_row, ParamsOut<S> dp) const {
+    constexpr Index L = detail::kLanes<S>;
     const Index T = ws.steps, B = ws.batch, n = T * B;
     detail::check_backward<S>("Lti", in_, out_, param_size(), n, p, dy, dx, dx_row, dp);
     check(ws.has_forward, "Lti::backward: no forward pass recorded in this workspace");
@@ -243,83 +326,107 @@ class Lti {
     const Index i_lo = want_x ? dx_row : 0, i_hi = want_x ? dx_row + dx.rows() : 0;
     const S* c = coeffs(p);
     const bool steady = initial_ == InitialState::kSteadyState;
-    ws.dyt = dy.transpose();
-    if (want_x) {
-      ws.dut.middleCols(i_lo, i_hi - i_lo).setZero();
-      ws.dbase.middleCols(i_lo, i_hi - i_lo).setZero();
-    }
-    if (steady) {
-      ws.sum_dy.setZero();
-      for (Index t = 0; t < T; ++t) ws.sum_dy += ws.dyt.middleRows(t * B, B);
-    }
+    if (want_x) ws.du.middleCols(i_lo, i_hi - i_lo).setZero();
+    S* lb = ws.lb.data();
+    S* la = ws.la.data();
+    S* gb = want_p ? ws.gb.data() : nullptr;
+    S* ga = want_p ? ws.ga.data() : nullptr;
     S* z = ws.z.data();
-    for (Index o = 0; o < out_; ++o)
+    auto clear_grad_lanes = [&] {
+      ws.gb.setZero();
+      ws.ga.setZero();
+    };
+    if (!ws.output_lanes) {
+      const S* gd = dy.data();
+      const Index ld = dy.outerStride();
+      for (Index o = 0; o < out_; ++o) {
+        S* gc = ws.dyl.col(o).data();
+        for (Index t = 0; t < T; ++t)
+          for (Index b = 0; b < B; ++b) gc[t * ws.bp + b] = gd[(t * B + b) * ld + o];
+      }
+      const auto k = detail::LtiKernels<S, false>::pick(nb_, na_);
+      const Index C = ws.bp / L;
+      for (Index o = 0; o < out_; ++o)
+        for (Index i = 0; i < in_; ++i) {
+          const bool x_here = want_x && i >= i_lo && i < i_hi;
+          if (!want_p && !x_here) continue;
+          broadcast_lanes(c, o, i, lb, la);
+          if (want_p) clear_grad_lanes();
+          for (Index g = 0; g < C; ++g) {
+            const S* gy = ws.dyl.col(o).data() + g * L;
+            const S* w = ws.w.col(i).data() + g * L;
+            const S* yc = ws.ycomp.data() + ((o * in_ + i) * C + g) * T * L;
+            S* du = x_here ? ws.du.col(i).data() + g * L : nullptr;
+            if (k.bwd) k.bwd(T, nk_, lb, la, gy, ws.bp, w, ws.bp, yc, z, gb, ga, du, ws.bp);
+            else
+              detail::lti_backward_generic<S, false>(T, nb_, na_, nk_, lb, la, gy, ws.bp, w, ws.bp, yc, z, gb, ga,
+                                                        du, ws.bp);
+          }
+          if (want_p) {
+            for (Index kk = 0; kk < nb_; ++kk) dp(b_index(o, i, kk)) += ws.gb.segment(kk * L, L).sum();
+            for (Index j = 0; j < na_; ++j) dp(a_index(o, i, j)) += ws.ga.segment(j * L, L).sum();
+          }
+        }
+    } else {
+      ws.dyl.topRows(out_) = dy;
+      const auto k = detail::LtiKernels<S, true>::pick(nb_, na_);
+      const Index G = ws.op / L;
       for (Index i = 0; i < in_; ++i) {
         const bool x_here = want_x && i >= i_lo && i < i_hi;
         if (!want_p && !x_here) continue;
-        const S* bc = c + b_index(o, i, 0);
-        const S* ac = c + a_index(o, i, 0);
-        // Reverse all-pole filter: z[t] = dy[t] - sum_j a_j z[t + j].
-        if (B == 1) reverse_all_pole<1>(ac, ws.dyt.col(o).data(), z, T, 1);
-        else reverse_all_pole<0>(ac, ws.dyt.col(o).data(), z, T, B);
-        const S* ui = ws.u.col(i).data();
-        const S* u0 = ws.base.col(i).data();
-        if (want_p) {
-          S* db = dp.data() + b_index(o, i, 0);
-          S* da = dp.data() + a_index(o, i, 0);
-          for (Index k = 0; k < nb_; ++k) {
-            const Index lag = k + nk_;
-            if (lag >= T) break;
-            S acc = 0;
-            const Index len = (T - lag) * B;
-            const S* zs = z + lag * B;
-            for (Index m = 0; m < len; ++m) acc += zs[m] * ui[m];
-            if (steady)
-              for (Index t = lag; t < T; ++t)
-                for (Index b = 0; b < B; ++b) acc -= z[t * B + b] * u0[b];
-            db[k] += acc;
+        for (Index g = 0; g < G; ++g) {
+          output_lanes(c, g * L, i, lb, la);
+          if (want_p) clear_grad_lanes();
+          for (Index b = 0; b < B; ++b) {
+            const S* gy = ws.dyl.data() + b * ws.op + g * L;
+            const S* w = ws.w.col(i).data() + b;
+            const S* yc = ws.ycomp.data() + ((i * G + g) * B + b) * T * L;
+            S* du = x_here ? ws.du.col(i).data() + b : nullptr;
+            if (k.bwd) k.bwd(T, nk_, lb, la, gy, B * ws.op, w, B, yc, z, gb, ga, du, B);
+            else
+              detail::lti_backward_generic<S, true>(T, nb_, na_, nk_, lb, la, gy, B * ws.op, w, B, yc, z, gb, ga,
+                                                       du, B);
           }
-          const S* yc = ws.ycomp.col(o * in_ + i).data();
-          for (Index j = 1; j <= na_; ++j) {
-            if (j >= T) break;
-            S acc = 0;
-            const Index len = (T - j) * B;
-            const S* zs = z + j * B;
-            for (Index m = 0; m < len; ++m) acc += zs[m] * yc[m];
-            da[j - 1] -= acc;
-          }
-          if (steady) {
-            // y += g * u0 at every step: dL/dg = sum_b sum_dy(b, o) u0(b).
-            S dg = 0;
-            for (Index b = 0; b < B; ++b) dg += ws.sum_dy(b, o) * u0[b];
+          if (want_p)
+            for (Index l = 0; l < L && g * L + l < out_; ++l) {
+              const Index o = g * L + l;
+              for (Index kk = 0; kk < nb_; ++kk) dp(b_index(o, i, kk)) += ws.gb(kk * L + l);
+              for (Index j = 0; j < na_; ++j) dp(a_index(o, i, j)) += ws.ga(j * L + l);
+            }
+        }
+      }
+    }
+    if (steady) {
+      ws.sum_dy.setZero();
+      for (Index t = 0; t < T; ++t) ws.sum_dy += dy.middleCols(t * B, B).transpose();
+      if (want_p)
+        for (Index o = 0; o < out_; ++o)
+          for (Index i = 0; i < in_; ++i) {
+            // y += g * u0 at every step: dL/dg = sum_b sum_dy(b, o) u0(b), g = sum(b) / (1 + sum(a)).
+            const S dg = ws.sum_dy.col(o).dot(ws.base.col(i));
             S sa = 1;
-            for (Index j = 0; j < na_; ++j) sa += ac[j];
-            for (Index k = 0; k < nb_; ++k) db[k] += dg / sa;
-            for (Index j = 0; j < na_; ++j) da[j] -= dg * ws.gain(o, i) / sa;
+            for (Index j = 0; j < na_; ++j) sa += c[a_index(o, i, j)];
+            for (Index kk = 0; kk < nb_; ++kk) dp(b_index(o, i, kk)) += dg / sa;
+            for (Index j = 0; j < na_; ++j) dp(a_index(o, i, j)) -= dg * ws.gain(o, i) / sa;
           }
-        }
-        if (x_here) {
-          S* du = ws.dut.col(i).data();
-          for (Index k = 0; k < nb_; ++k) {
-            const Index lag = k + nk_;
-            if (lag >= T) break;
-            const S bk = bc[k];
-            const Index len = (T - lag) * B;
-            const S* zs = z + lag * B;
-            for (Index m = 0; m < len; ++m) du[m] += bk * zs[m];
-          }
-          if (steady)
-            for (Index b = 0; b < B; ++b) ws.dbase(b, i) += ws.gain(o, i) * ws.sum_dy(b, o);
-        }
-      }
+    }
     if (!want_x) return;
-    if (steady)
-      for (Index i = i_lo; i < i_hi; ++i) {
-        // w = u - u0 at every step, and u0 is the first step's input.
-        for (Index t = 0; t < T; ++t) ws.dbase.col(i) -= ws.dut.col(i).segment(t * B, B);
-        ws.dut.col(i).head(B) += ws.dbase.col(i);
-      }
-    dx = ws.dut.middleCols(i_lo, i_hi - i_lo).transpose();
+    const Index stride = ws.output_lanes ? B : ws.bp;
+    if (steady) {
+      // w = u - u0 at every step and u0 is the first step's input; the gain path adds g u0.
+      ws.dbase.noalias() = ws.sum_dy * ws.gain;
+      for (Index i = i_lo; i < i_hi; ++i)
+        for (Index t = 0; t < T; ++t) ws.dbase.col(i) -= ws.du.col(i).segment(t * stride, B);
+    }
+    S* xd = dx.data();
+    const Index ld = dx.outerStride();
+    for (Index i = i_lo; i < i_hi; ++i) {
+      const S* dw = ws.du.col(i).data();
+      for (Index t = 0; t < T; ++t)
+        for (Index b = 0; b < B; ++b) xd[(t * B + b) * ld + i - i_lo] = dw[t * stride + b];
+      if (steady)
+        for (Index b = 0; b < B; ++b) xd[b * ld + i - i_lo] += ws.dbase(b, i);
+    }
   }
 
   /// Largest pole radius over all pairs; `margin` demands radius < 1 - margin for "stable".
@@ -358,43 +465,19 @@ class Lti {
  private:
   const S* coeffs(const ParamsIn<S>& p) const { return is_fixed_ ? fixed_.data() : p.data(); }
 
-  // Rest response of one pair to w = u - u0 (u0 = 0 at rest); kB > 0 fixes the batch size.
-  template <int kB>
-  void filter_pair(const S* bc, const S* ac, const S* ui, const S* u0, S* yc, Index T, Index b_dyn, bool steady) const {
-    const Index B = kB > 0 ? Index{kB} : b_dyn;
-    for (Index t = 0; t < T; ++t) {
-      S* yt = yc + t * B;
-      for (Index b = 0; b < B; ++b) yt[b] = S(0);
-      for (Index k = 0; k < nb_; ++k) {
-        const Index s = t - k - nk_;
-        if (s < 0) break;
-        const S bk = bc[k];
-        const S* us = ui + s * B;
-        if (steady)
-          for (Index b = 0; b < B; ++b) yt[b] += bk * (us[b] - u0[b]);
-        else
-          for (Index b = 0; b < B; ++b) yt[b] += bk * us[b];
-      }
-      for (Index j = 1; j <= na_ && j <= t; ++j) {
-        const S aj = ac[j - 1];
-        const S* yp = yc + (t - j) * B;
-        for (Index b = 0; b < B; ++b) yt[b] -= aj * yp[b];
-      }
-    }
+  // Coefficient lanes of pair (o, i) repeated over all lanes (batch lanes).
+  void broadcast_lanes(const S* c, Index o, Index i, S* lb, S* la) const {
+    constexpr Index L = detail::kLanes<S>;
+    for (Index k = 0; k < nb_; ++k) std::fill(lb + k * L, lb + (k + 1) * L, c[b_index(o, i, k)]);
+    for (Index j = 0; j < na_; ++j) std::fill(la + j * L, la + (j + 1) * L, c[a_index(o, i, j)]);
   }
-
-  // z[t] = g[t] - sum_j a_j z[t + j], backwards in time.
-  template <int kB>
-  void reverse_all_pole(const S* ac, const S* g, S* z, Index T, Index b_dyn) const {
-    const Index B = kB > 0 ? Index{kB} : b_dyn;
-    for (Index t = T - 1; t >= 0; --t) {
-      S* zt = z + t * B;
-      for (Index b = 0; b < B; ++b) zt[b] = g[t * B + b];
-      for (Index j = 1; j <= na_ && t + j < T; ++j) {
-        const S aj = ac[j - 1];
-        const S* zn = z + (t + j) * B;
-        for (Index b = 0; b < B; ++b) zt[b] -= aj * zn[b];
-      }
+  // Coefficient lanes of pairs (o0 + l, i), zero past the last output (output lanes).
+  void output_lanes(const S* c, Index o0, Index i, S* lb, S* la) const {
+    constexpr Index L = detail::kLanes<S>;
+    for (Index l = 0; l < L; ++l) {
+      const Index o = o0 + l;
+      for (Index k = 0; k < nb_; ++k) lb[k * L + l] = o < out_ ? c[b_index(o, i, k)] : S(0);
+      for (Index j = 0; j < na_; ++j) la[j * L + l] = o < out_ ? c[a_index(o, i, j)] : S(0);
     }
   }
 
@@ -402,6 +485,7 @@ class Lti {
   InitialState initial_;
   double init_range_;
   bool is_fixed_ = false;
+  Lanes lanes_ = Lanes::kAuto;
   VectorX<S> fixed_;
 };
 

@@ -71,7 +71,8 @@ class Adam {
     bool decoupled = false;     // true = AdamW
   };
 
-  explicit Adam(Index n, Options opt = {}) : opt_(opt), m_(VectorX<S>::Zero(n)), v_(VectorX<S>::Zero(n)) {
+  explicit Adam(Index n, Options opt = {})
+      : opt_(opt), m_(VectorX<S>::Zero(n)), v_(VectorX<S>::Zero(n)), g_(VectorX<S>::Zero(n)) {
     check(opt.beta1 >= 0 && opt.beta1 < 1 && opt.beta2 >= 0 && opt.beta2 < 1, "Adam: betas must lie in [0, 1), got ",
           opt.beta1, ", ", opt.beta2);
     check_positive(opt.eps, "Adam eps");
@@ -91,15 +92,26 @@ class Adam {
     const double bc1 = 1.0 - std::pow(opt_.beta1, static_cast<double>(t_));
     const double bc2 = 1.0 - std::pow(opt_.beta2, static_cast<double>(t_));
     const S b1 = S(opt_.beta1), b2 = S(opt_.beta2), step = S(lr / bc1), sq = S(1.0 / std::sqrt(bc2));
-    const S wd = S(opt_.weight_decay), eps = S(opt_.eps);
-    for (Index k = 0; k < params.size(); ++k) {
-      if (mask != nullptr && (*mask)(k) == S(0)) continue;
-      S g = grads(k);
-      if (!opt_.decoupled) g += wd * params(k);
-      else params(k) -= S(lr) * wd * params(k);
-      m_(k) = b1 * m_(k) + (S(1) - b1) * g;
-      v_(k) = b2 * v_(k) + (S(1) - b2) * g * g;
-      params(k) -= step * m_(k) / (std::sqrt(v_(k)) * sq + eps);
+    const S wd = S(opt_.weight_decay), eps = S(opt_.eps), decay = S(lr) * wd;
+    // Whole-vector expressions (vectorized; the same arithmetic per element as the scalar form).
+    auto p = params.array();
+    auto m = m_.array();
+    auto v = v_.array();
+    if (opt_.decoupled) g_ = grads;
+    else g_ = grads.array() + wd * p;
+    const auto g = g_.array();
+    if (mask == nullptr) {
+      if (opt_.decoupled) p -= decay * p;
+      m = b1 * m + (S(1) - b1) * g;
+      v = b2 * v + ((S(1) - b2) * g) * g;
+      p -= step * m / (v.sqrt() * sq + eps);
+    } else {
+      // Frozen entries keep their parameter and both moments.
+      const auto on = mask->array() != S(0);
+      if (opt_.decoupled) p = on.select(p - decay * p, p);
+      m = on.select(b1 * m + (S(1) - b1) * g, m);
+      v = on.select(b2 * v + ((S(1) - b2) * g) * g, v);
+      p = on.select(p - step * m / (v.sqrt() * sq + eps), p);
     }
   }
 
@@ -113,6 +125,7 @@ class Adam {
  private:
   Options opt_;
   VectorX<S> m_, v_;
+  VectorX<S> g_;  // the gradient with coupled L2 (scratch, sized once)
   long t_ = 0;
 };
 
