@@ -46,6 +46,16 @@ TEST(Linear, InitializationBounds) {
   const auto ph = random_params(he, 3);
   const double sd = std::sqrt(ph.head(5000).squaredNorm() / 5000.0);
   EXPECT_NEAR(sd, std::sqrt(0.02), 0.01);
+  // dynoNet's static blocks: W ~ N(0, 1e-3^2), b = 0; and constant initial values.
+  const auto dyno = Linear<double>::normal(100, 50, 1e-3);
+  const auto pn = random_params(dyno, 4);
+  EXPECT_NEAR(std::sqrt(pn.head(5000).squaredNorm() / 5000.0), 1e-3, 1e-4);
+  EXPECT_EQ(pn.tail(50).norm(), 0.0);
+  const auto pc = random_params(Linear<double>::constant(3, 2, 0.5, -1.0), 1);
+  EXPECT_EQ(pc.head(6), VectorX<double>::Constant(6, 0.5));
+  EXPECT_EQ(pc.tail(2), VectorX<double>::Constant(2, -1.0));
+  EXPECT_THROW(Linear<double>(3, 2, Init::kNormal), Error);  // no standard deviation given
+  EXPECT_THROW(Linear<double>::constant(3, 2, std::nan("")), Error);
 }
 
 TEST(Linear, ForwardIsAffineMap) {
@@ -98,6 +108,11 @@ TEST(Compose, SequentialStackGradients) {
   Sequential net(Linear<double>(3, 8), Tanh<double>(8), Linear<double>(8, 6), Softplus<double>(6),
                  Linear<double>(6, 4, Init::kXavier), Sigmoid<double>(4), Linear<double>(4, 2), Elu<double>(2));
   static_assert(Layer<decltype(net)>);
+  static_assert(decltype(net)::size() == 8);
+  // The last layer and its slice without hard-coding the index.
+  EXPECT_EQ(net.last().describe(), "ELU(2,alpha=1)");
+  EXPECT_EQ(net.last_offset(), net.offset<7>());
+  EXPECT_EQ(&net.last(), &net.layer<7>());
   const auto p = random_params(net, 5);
   const auto e = gradient_errors(net, Shape{3, 2}, p, random_input(3, 6, 6));
   EXPECT_LT(e.params, kTol);

@@ -177,6 +177,15 @@ TEST(Lti, InitializationIsDynoNets) {
   EXPECT_LE(p.cwiseAbs().maxCoeff(), 0.01);
   EXPECT_GT(p.cwiseAbs().maxCoeff(), 0.0099);
   EXPECT_TRUE(l.stability(p).stable);
+  // The range alone, without spelling out n_k and the initial state.
+  Lti<double> wide(2, 2, 2, 2);
+  wide.set_init_range(0.2);
+  EXPECT_EQ(wide.init_range(), 0.2);
+  VectorX<double> pw(wide.param_size());
+  wide.init(pw, rng);
+  EXPECT_GT(pw.cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_LE(pw.cwiseAbs().maxCoeff(), 0.2);
+  EXPECT_THROW(wide.set_init_range(-1.0), Error);
 }
 
 TEST(Lti, FixedIntegratorAndStabilityReport) {

@@ -52,6 +52,20 @@ TEST(Loss, MseAndMaskedMseGradients) {
                                             motiongen::test::numerical_gradient(fm, yf)), 1e-8);
   EXPECT_THROW(masked_mse_loss<double>(y, target, std::vector<Index>{5, 1}, dy), Error);
   EXPECT_THROW(mse_loss<double>(y, MatrixX<double>::Zero(3, 7), dy), Error);
+  // A warm-up of 1 step drops t = 0 of both sequences as well (3 + 1 steps count).
+  const double lw = masked_mse_loss<double>(y, target, len, dy, 1);
+  double refw = 0;
+  for (Index t = 1; t < 4; ++t) refw += (y.col(t * 2) - target.col(t * 2)).squaredNorm();
+  refw += (y.col(3) - target.col(3)).squaredNorm();
+  EXPECT_NEAR(lw, refw / (3 * 4), 1e-14);
+  EXPECT_EQ(dy.col(0).norm() + dy.col(1).norm() + dy.col(5).norm(), 0.0);
+  auto fw = [&](const Eigen::VectorXd& v) {
+    return masked_mse_loss<double>(Eigen::Map<const MatrixX<double>>(v.data(), 3, 8), target, len, no_input_grad<double>(), 1);
+  };
+  EXPECT_LT(motiongen::test::relative_error(Eigen::Map<Eigen::VectorXd>(dy.data(), 24),
+                                            motiongen::test::numerical_gradient(fw, yf)), 1e-8);
+  EXPECT_THROW(masked_mse_loss<double>(y, target, len, dy, 4), Error);   // nothing left to count
+  EXPECT_THROW(masked_mse_loss<double>(y, target, len, dy, -1), Error);
 }
 
 TEST(Loss, L2AndMetrics) {
@@ -145,6 +159,11 @@ TEST(Optimizer, ClippingAndSchedules) {
   EXPECT_NEAR(g.norm(), 1.0, 1e-15);
   EXPECT_DOUBLE_EQ(clip_grad_norm(g, 2.0), 1.0);
   EXPECT_NEAR(g.norm(), 1.0, 1e-15);
+  g << 30.0, 40.0;
+  EXPECT_DOUBLE_EQ(clip_grad_norm(g, kNoClip), 50.0);  // "off": the norm, nothing scaled
+  EXPECT_EQ(g(1), 40.0);
+  EXPECT_THROW(clip_grad_norm(g, 0.0), Error);
+  EXPECT_THROW(clip_grad_norm(g, std::nan("")), Error);
   EXPECT_DOUBLE_EQ(ConstantSchedule{2e-4}(12345), 2e-4);
   const TriangularCyclicSchedule tri{1e-4, 4e-4, 50};  // SAC chapter: 100-episode cycles
   EXPECT_DOUBLE_EQ(tri(0), 1e-4);

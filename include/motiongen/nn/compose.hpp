@@ -128,8 +128,14 @@ class Sequential {
   [[nodiscard]] Index param_size() const { return offsets_[kN]; }
   [[nodiscard]] std::string describe() const { return detail::describe_all("Sequential", layers_); }
 
+  /// Number of layers.
+  static constexpr std::size_t size() { return kN; }
   template <std::size_t I> [[nodiscard]] const auto& layer() const { return std::get<I>(layers_); }
   template <std::size_t I> [[nodiscard]] auto& layer() { return std::get<I>(layers_); }
+  /// The last layer (e.g. an output Unstandardize) and the offset of its slice.
+  [[nodiscard]] const auto& last() const { return std::get<kN - 1>(layers_); }
+  [[nodiscard]] auto& last() { return std::get<kN - 1>(layers_); }
+  [[nodiscard]] Index last_offset() const { return offsets_[kN - 1]; }
   /// Offset of layer I's slice inside this Sequential's slice.
   template <std::size_t I> [[nodiscard]] Index offset() const { return offsets_[I]; }
 

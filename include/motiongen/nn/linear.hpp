@@ -6,7 +6,9 @@
 //     (kaiming_uniform with a = sqrt(5) gives exactly that bound) and what dynoNet's static
 //     networks and the thesis's models were trained from;
 //   * kXavier: W ~ U(-sqrt(6/(in+out)), +), b = 0 (Glorot & Bengio 2010, for tanh/sigmoid);
-//   * kHe: W ~ N(0, 2/in), b = 0 (He et al. 2015, for ReLU).
+//   * kHe: W ~ N(0, 2/in), b = 0 (He et al. 2015, for ReLU);
+//   * kNormal: W ~ N(0, scale^2), b = bias (dynoNet's static blocks: N(0, 1e-3^2), b = 0);
+//   * kConstant: W = scale, b = bias (tests, hand-made initial models).
 #pragma once
 
 #include <cmath>
@@ -18,7 +20,7 @@
 
 namespace motiongen::nn {
 
-enum class Init { kPyTorch, kXavier, kHe };
+enum class Init { kPyTorch, kXavier, kHe, kNormal, kConstant };
 
 template <class S = double>
 class Linear {
@@ -32,8 +34,21 @@ class Linear {
     GemmBuffers<S> y_wx, dw_dyx, dx_wdy;
   };
 
-  Linear(Index in, Index out, Init init = Init::kPyTorch) : in_(in), out_(out), init_(init) {
+  /// `scale` and `bias` are the kNormal / kConstant values (unused by the other initializations).
+  Linear(Index in, Index out, Init init = Init::kPyTorch, double scale = 0.0, double bias = 0.0)
+      : in_(in), out_(out), init_(init), scale_(scale), bias_(bias) {
     check(in > 0 && out > 0, "Linear: sizes must be positive, got ", in, "->", out);
+    check(std::isfinite(scale) && std::isfinite(bias), "Linear: init scale and bias must be finite, got ", scale, ", ",
+          bias);
+    check(init != Init::kNormal || scale > 0, "Linear: Init::kNormal needs a standard deviation > 0, got ", scale);
+  }
+  /// W ~ N(0, stddev^2), b = bias: dynoNet's initialization of its static networks (1e-3, 0).
+  static Linear normal(Index in, Index out, double stddev, double bias = 0.0) {
+    return Linear(in, out, Init::kNormal, stddev, bias);
+  }
+  /// W = w everywhere, b = bias.
+  static Linear constant(Index in, Index out, double w, double bias = 0.0) {
+    return Linear(in, out, Init::kConstant, w, bias);
   }
 
   [[nodiscard]] Index input_size() const { return in_; }
@@ -70,6 +85,14 @@ class Linear {
         b.setZero();
         break;
       }
+      case Init::kNormal:
+        for (Index i = 0; i < w.size(); ++i) w(i) = S(scale_ * rng.normal());
+        b.setConstant(S(bias_));
+        break;
+      case Init::kConstant:
+        w.setConstant(S(scale_));
+        b.setConstant(S(bias_));
+        break;
     }
   }
 
@@ -100,6 +123,7 @@ class Linear {
  private:
   Index in_, out_;
   Init init_;
+  double scale_, bias_;
 };
 
 static_assert(Layer<Linear<double>>);

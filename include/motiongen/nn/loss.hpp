@@ -31,28 +31,33 @@ S mse_loss(ConstMatRef<S> y, ConstMatRef<S> target, MatRef<S> dy) {
 }
 
 /// MSE over the valid steps of a time-major batch of `lengths.size()` sequences: column t*B + b
-/// counts iff t < lengths[b]. dL/dy is 0 on padded columns.
+/// counts iff warmup <= t < lengths[b]. dL/dy is 0 on the other columns. `warmup` skips the first
+/// steps of every sequence (a simulation-error loss from an unknown initial state; the official
+/// EMPS protocol skips 20 samples).
 template <class S>
-S masked_mse_loss(ConstMatRef<S> y, ConstMatRef<S> target, std::span<const Index> lengths, MatRef<S> dy) {
+S masked_mse_loss(ConstMatRef<S> y, ConstMatRef<S> target, std::span<const Index> lengths, MatRef<S> dy,
+                  Index warmup = 0) {
   check_shape(target.rows(), target.cols(), y.rows(), y.cols(), "masked_mse_loss target");
   const auto B = static_cast<Index>(lengths.size());
   check(B > 0 && y.cols() % B == 0, "masked_mse_loss: ", y.cols(), " columns are not a whole number of steps of ", B,
         " sequences");
   const Index T = y.cols() / B;
+  check(warmup >= 0, "masked_mse_loss: warm-up must be >= 0 steps, got ", warmup);
   Index valid = 0;
   for (Index b = 0; b < B; ++b) {
     const Index len = lengths[static_cast<std::size_t>(b)];
     check(len >= 0 && len <= T, "masked_mse_loss: length of sequence ", b, " is ", len, ", batch has ", T, " steps");
-    valid += len;
+    valid += std::max<Index>(0, len - warmup);
   }
-  check(valid > 0, "masked_mse_loss: every sequence has length 0");
+  check(valid > 0, "masked_mse_loss: no step counts (every sequence is no longer than the warm-up of ", warmup,
+        " steps)");
   if (dy.size() != 0) check_shape(dy.rows(), dy.cols(), y.rows(), y.cols(), "masked_mse_loss dL/dy");
   const S n = static_cast<S>(valid * y.rows());
   S sum = 0;
   for (Index t = 0; t < T; ++t)
     for (Index b = 0; b < B; ++b) {
       const Index j = t * B + b;
-      const bool in = t < lengths[static_cast<std::size_t>(b)];
+      const bool in = t >= warmup && t < lengths[static_cast<std::size_t>(b)];
       for (Index i = 0; i < y.rows(); ++i) {
         const S e = in ? y(i, j) - target(i, j) : S(0);
         sum += e * e;

@@ -183,6 +183,14 @@ class Lti {
     return s + ")";
   }
 
+  /// Range of the uniform initialization U(-r, r) (dynoNet: 0.01); returns *this.
+  Lti& set_init_range(double r) {
+    check(r >= 0 && std::isfinite(r), "Lti: init_range must be finite and >= 0, got ", r);
+    init_range_ = r;
+    return *this;
+  }
+  [[nodiscard]] double init_range() const { return init_range_; }
+
   /// Forces a lane mapping (see Lanes); returns *this.
   Lti& set_lanes(Lanes lanes) {
     lanes_ = lanes;

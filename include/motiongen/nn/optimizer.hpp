@@ -9,18 +9,23 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "motiongen/nn/layer.hpp"
 
 namespace motiongen::nn {
 
-/// Scales `grads` so that its Euclidean norm is at most `max_norm`; returns the norm before.
+/// clip_grad_norm's "no clipping": the norm is computed (and checked finite), grads untouched.
+inline constexpr double kNoClip = std::numeric_limits<double>::infinity();
+
+/// Scales `grads` so that its Euclidean norm is at most `max_norm` (kNoClip: never); returns the
+/// norm before.
 template <class S>
 S clip_grad_norm(VectorX<S>& grads, S max_norm) {
-  check_positive(max_norm, "clip_grad_norm max_norm");
+  check(max_norm > S(0), "clip_grad_norm max_norm must be > 0 (kNoClip for none), got ", static_cast<double>(max_norm));
   const S norm = grads.norm();
   check(std::isfinite(static_cast<double>(norm)), "clip_grad_norm: gradient is not finite");
-  if (norm > max_norm) grads *= max_norm / norm;
+  if (norm > max_norm && std::isfinite(static_cast<double>(max_norm))) grads *= max_norm / norm;
   return norm;
 }
 
