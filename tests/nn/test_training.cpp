@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "motiongen/nn/activation.hpp"
+#include "motiongen/nn/checkpoint.hpp"
 #include "motiongen/nn/loss.hpp"
 #include "motiongen/nn/lti.hpp"
 #include "motiongen/nn/models.hpp"
@@ -220,6 +221,145 @@ TEST(Training, SplitBatchesPackingEarlyStopping) {
   const auto line = progress_line(3, 10, 1e-3, 2e-3, 1.25);
   EXPECT_NE(line.find("epoch     3/10"), std::string::npos) << line;
   EXPECT_NE(line.find("val 2.0000e-03"), std::string::npos) << line;
+}
+
+// A training loop of the usual shape (shuffled mini-batches, input noise from the loop's Rng,
+// Adam under a step schedule, early stopping with a snapshot), resumable from a checkpoint.
+struct ResumableLoop {
+  Network<Mlp2<double>> net{Mlp2<double>(Linear<double>(3, 16), Relu<double>(16), Linear<double>(16, 2))};
+  Adam<double> adam{net.param_size(), Adam<double>::Options{0.9, 0.999, 1e-8, 1e-4, false}};
+  Rng rng{5};
+  MiniBatches batches;
+  EarlyStopping stopping{50};
+  std::uint64_t epoch = 0, step = 0;
+  VectorX<double> best;
+  MatrixX<double> x, y, xv, yv;
+
+  ResumableLoop() : batches(iota(40), 8) {
+    x = random_input(3, 40, 1);
+    xv = random_input(3, 10, 2);
+    auto f = [](const MatrixX<double>& in) {
+      MatrixX<double> out(2, in.cols());
+      out.row(0) = (in.row(0).array() * in.row(1).array()).matrix();
+      out.row(1) = in.row(2).array().sin().matrix();
+      return out;
+    };
+    y = f(x);
+    yv = f(xv);
+    Rng init(3);
+    net.init(init);
+  }
+  static std::vector<Index> iota(Index n) {
+    std::vector<Index> v(static_cast<std::size_t>(n));
+    std::iota(v.begin(), v.end(), Index{0});
+    return v;
+  }
+  void run(int epochs) {
+    for (int e = 0; e < epochs; ++e, ++epoch) {
+      batches.start_epoch(rng);
+      for (auto b = batches.next(); !b.empty(); b = batches.next(), ++step) {
+        const auto B = static_cast<Index>(b.size());
+        MatrixX<double> xb(3, B), yb(2, B), out(2, B), dy(2, B);
+        for (Index j = 0; j < B; ++j) {
+          xb.col(j) = x.col(b[static_cast<std::size_t>(j)]);
+          for (Index i = 0; i < 3; ++i) xb(i, j) += 0.01 * rng.normal();
+          yb.col(j) = y.col(b[static_cast<std::size_t>(j)]);
+        }
+        auto ws = net.make_workspace(Shape{1, B});
+        net.forward(xb, out, ws);
+        mse_loss<double>(out, yb, dy);
+        net.zero_grad();
+        net.backward(ws, dy);
+        adam.step(net.params(), net.grads(), 1e-2 / (1.0 + 0.01 * static_cast<double>(step)));
+      }
+      auto wsv = net.make_workspace(Shape{1, 10});
+      MatrixX<double> outv(2, 10);
+      net.forward(xv, outv, wsv);
+      if (stopping.update(mse_loss<double>(outv, yv, no_input_grad<double>()))) best = net.params();
+    }
+  }
+  [[nodiscard]] Checkpoint<double> checkpoint() const {
+    return {net.params(), adam.state(), rng.state(), epoch, step, stopping.state(), batches.order(), best};
+  }
+  void restore(const Checkpoint<double>& c) {
+    net.params() = c.params;
+    adam.set_state(c.adam);
+    rng.set_state(c.rng);
+    epoch = c.epoch;
+    step = c.step;
+    stopping.set_state(c.stopping);
+    batches.set_order(c.batch_order);
+    best = c.best_params;
+  }
+};
+
+TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
+  const auto dir = std::filesystem::temp_directory_path() / "motiongen_nn_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "resume.mgckp").string();
+  ResumableLoop straight;
+  straight.run(9);
+  ResumableLoop first;
+  first.run(4);
+  save_checkpoint(path, first.net.layer(), first.checkpoint());
+  ResumableLoop resumed;  // a fresh process would build the same objects, then load
+  resumed.restore(load_checkpoint(path, resumed.net.layer()));
+  resumed.run(5);
+  ASSERT_EQ(resumed.net.params().size(), straight.net.params().size());
+  for (Index k = 0; k < straight.net.params().size(); ++k)
+    ASSERT_EQ(resumed.net.params()(k), straight.net.params()(k)) << "parameter " << k;
+  EXPECT_EQ(resumed.step, straight.step);
+  EXPECT_EQ(resumed.adam.steps(), straight.adam.steps());
+  EXPECT_TRUE(resumed.rng.state() == straight.rng.state());
+  EXPECT_EQ(resumed.stopping.best(), straight.stopping.best());
+  EXPECT_EQ(resumed.best, straight.best);
+  // Without the optimizer state (only the parameters), the continuation differs: the check can fail.
+  ResumableLoop params_only;
+  params_only.net.params() = first.net.params();
+  params_only.rng.set_state(first.rng.state());
+  params_only.batches.set_order(first.batches.order());
+  params_only.step = first.step;
+  params_only.run(5);
+  EXPECT_GT((params_only.net.params() - straight.net.params()).norm(), 0.0);
+}
+
+TEST(Checkpoint, CorruptTruncatedAndMismatchedFilesAreClearErrors) {
+  ResumableLoop loop;
+  loop.run(1);
+  const auto bytes = encode_checkpoint(loop.net.describe(), loop.checkpoint());
+  const auto desc = loop.net.describe();
+  const Index n = loop.net.param_size();
+  auto message = [&](const std::vector<unsigned char>& b, const std::string& d, Index count) {
+    try {
+      decode_checkpoint<double>(b, d, count, "ck.mgckp");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(bytes, desc, n), "");
+  auto flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  EXPECT_NE(message(flipped, desc, n).find("checksum"), std::string::npos);
+  const std::vector<unsigned char> truncated(bytes.begin(), bytes.end() - 20);
+  EXPECT_NE(message(truncated, desc, n).find("ck.mgckp"), std::string::npos);
+  EXPECT_NE(message(bytes, "Sequential(Linear(3,17))", n).find("model mismatch"), std::string::npos);
+  EXPECT_NE(message(std::vector<unsigned char>(40, 'x'), desc, n).find("not a motiongen training checkpoint"),
+            std::string::npos);
+  try {
+    decode_checkpoint<float>(bytes, desc, n, "ck.mgckp");
+    ADD_FAILURE() << "a double checkpoint loaded into a float run";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("double"), std::string::npos) << e.what();
+  }
+  // Options that differ from the optimizer's are named.
+  auto c = loop.checkpoint();
+  c.adam.options.beta2 = 0.99;
+  EXPECT_THROW(loop.adam.set_state(c.adam), Error);
+  // An order that is not a permutation of the batches' indices.
+  std::vector<Index> bad = loop.batches.order();
+  bad[0] = bad[1];
+  EXPECT_THROW(loop.batches.set_order(bad), Error);
 }
 
 TEST(Serialize, RoundTripAndClearErrorsLeaveModelUnchanged) {

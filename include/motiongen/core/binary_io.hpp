@@ -5,8 +5,11 @@
 
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <type_traits>
 #include <vector>
+
+#include "motiongen/core/error.hpp"
 
 namespace motiongen::binary {
 
@@ -48,5 +51,52 @@ F get_float(const unsigned char* p) {
   std::memcpy(&v, &u, sizeof v);
   return v;
 }
+
+/// Sequential little-endian reader over a byte buffer that names `source` and the field in the
+/// error when the buffer ends early.
+class Reader {
+ public:
+  Reader(const std::vector<unsigned char>& bytes, std::string source, std::size_t end)
+      : b_(bytes), source_(std::move(source)), end_(end) {}
+  template <class U>
+  U uint(const char* what) {
+    need(sizeof(U), what);
+    const U v = get_uint<U>(b_.data() + at_);
+    at_ += sizeof(U);
+    return v;
+  }
+  template <class F>
+  F real(const char* what) {
+    need(sizeof(F), what);
+    const F v = get_float<F>(b_.data() + at_);
+    at_ += sizeof(F);
+    return v;
+  }
+  /// A count of items of `item_bytes` each that must fit in what is left.
+  std::uint64_t count(std::size_t item_bytes, const char* what) {
+    const auto n = uint<std::uint64_t>(what);
+    check(item_bytes == 0 || n <= (end_ - at_) / item_bytes, source_, ": truncated (", what, " announces ", n,
+          " items, ", end_ - at_, " bytes are left)");
+    return n;
+  }
+  std::string text(std::size_t n, const char* what) {
+    need(n, what);
+    std::string s(reinterpret_cast<const char*>(b_.data() + at_), n);
+    at_ += n;
+    return s;
+  }
+  [[nodiscard]] std::size_t position() const { return at_; }
+  void seek(std::size_t at) { at_ = at; }
+
+ private:
+  void need(std::size_t n, const char* what) const {
+    check(at_ + n <= end_, source_, ": truncated (", what, " needs bytes ", at_, "-", at_ + n, ", the data ends at ",
+          end_, ")");
+  }
+  const std::vector<unsigned char>& b_;
+  std::string source_;
+  std::size_t end_;
+  std::size_t at_ = 0;
+};
 
 }  // namespace motiongen::binary

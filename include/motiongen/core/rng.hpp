@@ -34,6 +34,31 @@ class Rng {
     has_cached_normal_ = false;
   }
 
+  /// The engine's whole state (checkpoints): an engine given it continues the same sequence.
+  struct State {
+    std::uint64_t s[4]{};
+    std::uint64_t key = 0;
+    double cached_normal = 0.0;
+    bool has_cached_normal = false;
+    friend bool operator==(const State&, const State&) = default;
+  };
+  [[nodiscard]] State state() const {
+    State st;
+    for (int k = 0; k < 4; ++k) st.s[k] = s_[k];
+    st.key = key_;
+    st.cached_normal = cached_normal_;
+    st.has_cached_normal = has_cached_normal_;
+    return st;
+  }
+  void set_state(const State& st) {
+    check(st.s[0] != 0 || st.s[1] != 0 || st.s[2] != 0 || st.s[3] != 0,
+          "Rng::set_state: an all-zero xoshiro state is invalid (the engine would only return 0)");
+    for (int k = 0; k < 4; ++k) s_[k] = st.s[k];
+    key_ = st.key;
+    cached_normal_ = st.cached_normal;
+    has_cached_normal_ = st.has_cached_normal;
+  }
+
   /// An independent engine for sub-stream `stream`, a function of this engine's seed and
   /// `stream` only (not of its current position).
   [[nodiscard]] Rng split(std::uint64_t stream) const {

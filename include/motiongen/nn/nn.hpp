@@ -2,6 +2,7 @@
 #pragma once
 
 #include "motiongen/nn/activation.hpp"
+#include "motiongen/nn/checkpoint.hpp"
 #include "motiongen/nn/compose.hpp"
 #include "motiongen/nn/free_vector.hpp"
 #include "motiongen/nn/layer.hpp"

@@ -121,10 +121,36 @@ class Adam {
   }
 
   [[nodiscard]] long steps() const { return t_; }
+  [[nodiscard]] const Options& options() const { return opt_; }
   void reset() {
     m_.setZero();
     v_.setZero();
     t_ = 0;
+  }
+
+  /// Moments and step count (checkpoints, nn/checkpoint.hpp).
+  struct State {
+    VectorX<S> m, v;
+    long steps = 0;
+    Options options;
+  };
+  [[nodiscard]] State state() const { return State{m_, v_, t_, opt_}; }
+  /// Continues from a saved state; its size and options must be this optimizer's.
+  void set_state(const State& st) {
+    check(st.m.size() == m_.size() && st.v.size() == v_.size(), "Adam::set_state: moments of size ", st.m.size(),
+          " and ", st.v.size(), ", the optimizer has ", m_.size(), " parameters");
+    check(st.options.beta1 == opt_.beta1 && st.options.beta2 == opt_.beta2 && st.options.eps == opt_.eps &&
+              st.options.weight_decay == opt_.weight_decay && st.options.decoupled == opt_.decoupled,
+          "Adam::set_state: saved options (beta1 ", st.options.beta1, ", beta2 ", st.options.beta2, ", eps ",
+          st.options.eps, ", weight decay ", st.options.weight_decay, st.options.decoupled ? " decoupled" : " coupled",
+          ") differ from this optimizer's (", opt_.beta1, ", ", opt_.beta2, ", ", opt_.eps, ", ", opt_.weight_decay,
+          opt_.decoupled ? " decoupled" : " coupled", ")");
+    check(st.steps >= 0, "Adam::set_state: negative step count ", st.steps);
+    check((st.m.array().isFinite()).all() && (st.v.array().isFinite() && st.v.array() >= S(0)).all(),
+          "Adam::set_state: moments must be finite and the second moment >= 0");
+    m_ = st.m;
+    v_ = st.v;
+    t_ = st.steps;
   }
 
  private:

@@ -62,6 +62,18 @@ class MiniBatches {
     pos_ += take;
     return s;
   }
+  /// The current order (each start_epoch shuffles the previous one, so a resumed loop needs it).
+  [[nodiscard]] const std::vector<Index>& order() const { return order_; }
+  /// Restores a saved order: a permutation of this object's indices; the epoch restarts.
+  void set_order(const std::vector<Index>& order) {
+    std::vector<Index> a = order_, b = order;
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    check(a == b, "MiniBatches::set_order: the saved order (", order.size(),
+          " indices) is not a permutation of this object's ", order_.size(), " indices");
+    order_ = order;
+    pos_ = 0;
+  }
   [[nodiscard]] Index batches_per_epoch() const {
     const auto n = static_cast<Index>(order_.size());
     return drop_last_ ? n / batch_ : (n + batch_ - 1) / batch_;
@@ -126,6 +138,22 @@ class EarlyStopping {
   [[nodiscard]] bool should_stop() const { return epoch_ - best_epoch_ >= patience_; }
   [[nodiscard]] double best() const { return best_; }
   [[nodiscard]] int best_epoch() const { return best_epoch_; }
+  [[nodiscard]] int epoch() const { return epoch_; }
+
+  /// Progress so far (checkpoints); patience and min_delta stay the constructor's.
+  struct State {
+    double best = std::numeric_limits<double>::infinity();
+    int epoch = 0, best_epoch = 0;
+  };
+  [[nodiscard]] State state() const { return {best_, epoch_, best_epoch_}; }
+  void set_state(const State& st) {
+    check(st.epoch >= 0 && st.best_epoch >= 0 && st.best_epoch <= st.epoch && !std::isnan(st.best),
+          "EarlyStopping::set_state: inconsistent state (epoch ", st.epoch, ", best epoch ", st.best_epoch, ", best ",
+          st.best, ")");
+    best_ = st.best;
+    epoch_ = st.epoch;
+    best_epoch_ = st.best_epoch;
+  }
 
  private:
   int patience_;
