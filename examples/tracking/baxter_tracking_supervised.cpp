@@ -94,7 +94,9 @@ int main(int argc, char** argv) {
                   "static models stop by early stopping alone (patience 15)", "0"},
        {"lti-lr", "Adam learning rate of the LTI models DWH, FIN_u-DWH, FIN_f-DWH (the thesis: 1e-4, for up to 2 h)",
         "1e-3"},
-       {"dataset", "load the training dataset from this file instead of recording it", ""}});
+       {"dataset", "load the training dataset from this file instead of recording it", ""},
+       {"threads", "training threads: every batch is cut into 2 fixed shards whose gradients are summed in order, so "
+                   "the result does not depend on this", "2"}});
   try {
     const double minutes = std::stod(opt.extra.at("minutes")) > 0 ? std::stod(opt.extra.at("minutes")) : opt.pick(45.0, 10.0, 1.0);
     const int n_test = std::stoi(opt.extra.at("test")) > 0 ? std::stoi(opt.extra.at("test")) : opt.pick(100, 20, 3);
@@ -103,6 +105,8 @@ int main(int argc, char** argv) {
     const int seq_epochs = std::stoi(opt.extra.at("epochs")) > 0 ? std::stoi(opt.extra.at("epochs")) : opt.pick(40, 60, 3);
     const double lti_lr = std::stod(opt.extra.at("lti-lr"));
     check(lti_lr > 0, "--lti-lr must be positive");
+    const int threads = std::stoi(opt.extra.at("threads"));
+    check(threads >= 1, "--threads must be at least 1, got ", threads);
 
     const std::string models = MOTIONGEN_MODELS_DIR;
     const auto arm = kinematics::chain_model(
@@ -180,6 +184,7 @@ int main(int argc, char** argv) {
       o.sequences = sequences;
       o.max_epochs = sequences ? seq_epochs : opt.pick(2000, 2000, 5);
       o.seed = rng.split(10 + stream).next_u64();
+      o.threads = threads;
       return o;
     };
     auto report_line = [&](const std::string& name, const tracking::TrainReport& r) {

@@ -163,6 +163,46 @@ TEST(Learning, CorrectedCommandAddsTheResidualAndFiltersOnlyTheCorrection) {
   EXPECT_TRUE(short_c.q.rightCols(9).isConstant(0.1));
 }
 
+// Data-parallel training: each batch is cut into fixed shards, so one and two threads give the
+// same parameters bit for bit (ragged sequences, a partial last batch smaller than the shards).
+TEST(Learning, TrainingDoesNotDependOnTheThreadCount) {
+  SupervisedData tr, va;
+  Rng rng(4);
+  for (int s = 0; s < 14; ++s) {
+    const Index n = 6 + s % 4;
+    Eigen::MatrixXd x(4, n), y(2, n);
+    rng.fill_normal(x);
+    for (Index t = 0; t < n; ++t) y.col(t) << std::tanh(x(0, t) + (t > 0 ? x(1, t - 1) : 0.0)), 0.5 * x(2, t) * x(3, t);
+    (s < 11 ? tr : va).x.push_back(x);
+    (s < 11 ? tr : va).y.push_back(y);
+  }
+  auto run = [&](int threads, Index shards) {
+    nn::Network net(standardized(nn::Sequential(nn::Lti<double>(4, 3, 2, 2), nn::Linear<double>(3, 8),
+                                                nn::Tanh<double>(8), nn::Linear<double>(8, 2))));
+    Rng init(2);
+    net.init(init);
+    set_statistics(net, row_statistics(tr.x), row_statistics(tr.y));
+    TrainOptions o;
+    o.learning_rate = 3e-3;
+    o.batch = 4;  // 11 sequences: batches of 4, 4 and 3
+    o.sequences = true;
+    o.max_epochs = 6;
+    o.threads = threads;
+    o.shards = shards;
+    const auto report = train(net, tr, va, row_statistics(tr.y).scale, o, [](int, double, double, double) {});
+    EXPECT_EQ(report.epochs, 6);
+    return net.params();
+  };
+  const Eigen::VectorXd one = run(1, 2), two = run(2, 2);
+  ASSERT_EQ(one.size(), two.size());
+  for (Index k = 0; k < one.size(); ++k) ASSERT_EQ(one(k), two(k)) << "parameter " << k;
+  const Eigen::VectorXd three_shards_one = run(1, 3), three_shards_two = run(2, 3);
+  EXPECT_EQ(three_shards_one, three_shards_two);
+  // The sharded gradient is the batch gradient up to rounding: the runs agree closely.
+  const Eigen::VectorXd unsharded = run(1, 1);
+  EXPECT_LT((unsharded - one).norm(), 1e-8 * (1.0 + one.norm()));
+}
+
 TEST(Learning, ErrorsNameTheProblem) {
   EXPECT_THAT(test::error_message([] { step_inputs(Eigen::MatrixXd::Zero(2, 3), Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(2, 3)); }),
               HasSubstr("dof x N"));

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "motiongen/core/filters.hpp"
+#include "motiongen/core/parallel.hpp"
 #include "motiongen/nn/compose.hpp"
 #include "motiongen/nn/loss.hpp"
 #include "motiongen/nn/network.hpp"
@@ -169,6 +170,11 @@ struct TrainOptions {
   int max_epochs = 100000;
   double time_budget_s = 0.0;   // wall-time stop, s (0: none); with it the result depends on the machine
   std::uint64_t seed = 1;
+  // Data parallelism: every mini-batch is cut into `shards` fixed contiguous slices, each with
+  // its own workspace and gradient buffer, and the gradients are summed in slice order; the
+  // slices run on `threads` threads. The result depends on `shards`, never on `threads`.
+  Index shards = 2;
+  int threads = 1;
 };
 
 struct TrainReport {
@@ -180,11 +186,12 @@ struct TrainReport {
 
 namespace detail {
 
-// MSE in standardized target units over the valid columns; dL/dy into dy (same shape as y).
-inline double scaled_mse(const Eigen::MatrixXd& y, const Eigen::MatrixXd& target, const Eigen::VectorXd& scale,
-                         std::span<const Index> lengths, Index steps, Eigen::MatrixXd& dy) {
+// Sum of squared errors in standardized target units over the valid columns; dL/dy of the
+// mean over `count` entries (the whole batch's, when this is one shard of it) into dy.
+inline double scaled_sse(const Eigen::MatrixXd& y, const Eigen::MatrixXd& target, const Eigen::VectorXd& scale,
+                         std::span<const Index> lengths, Index steps, double count, Eigen::MatrixXd& dy) {
   const Index B = static_cast<Index>(lengths.size());
-  double sum = 0.0, count = 0.0;
+  double sum = 0.0;
   dy.setZero(y.rows(), y.cols());
   for (Index t = 0; t < steps; ++t)
     for (Index b = 0; b < B; ++b) {
@@ -193,10 +200,16 @@ inline double scaled_mse(const Eigen::MatrixXd& y, const Eigen::MatrixXd& target
       const Eigen::ArrayXd e = (y.col(c) - target.col(c)).array() / scale.array();
       sum += e.square().sum();
       dy.col(c) = (2.0 * e / scale.array()).matrix();
-      count += static_cast<double>(y.rows());
     }
   dy /= count;
-  return sum / count;
+  return sum;
+}
+
+// Valid entries of a batch: outputs x the valid steps of its sequences.
+inline double valid_entries(const SupervisedData& d, std::span<const Index> idx) {
+  double n = 0.0;
+  for (Index i : idx) n += static_cast<double>(d.x[static_cast<std::size_t>(i)].cols());
+  return n * static_cast<double>(d.y.front().rows());
 }
 
 // Packs sequences (or, for static data, columns) idx into batch matrices.
@@ -257,9 +270,6 @@ TrainReport train(nn::Network<L>& net, const SupervisedData& train_set, const Su
 
   Eigen::MatrixXd x, y, out, dy;
   std::vector<Index> lengths;
-  auto ws_full = net.make_workspace(nn::Shape{steps, opt.batch});
-  const Index last = static_cast<Index>(order.size()) % opt.batch;
-  auto ws_last = net.make_workspace(nn::Shape{steps, last > 0 ? last : opt.batch});
   std::vector<Index> val_idx(va.x.size());
   for (std::size_t k = 0; k < val_idx.size(); ++k) val_idx[k] = static_cast<Index>(k);
   auto ws_val = net.make_workspace(nn::Shape{val_steps, static_cast<Index>(val_idx.size())});
@@ -269,22 +279,69 @@ TrainReport train(nn::Network<L>& net, const SupervisedData& train_set, const Su
     detail::pack(va, val_idx, val_steps, x, y, lengths);
     out.resize(net.output_size(), x.cols());
     net.forward(x, out, ws_val);
-    return detail::scaled_mse(out, y, target_scale, lengths, val_steps, dy);
+    const double entries = detail::valid_entries(va, val_idx);
+    return detail::scaled_sse(out, y, target_scale, lengths, val_steps, entries, dy) / entries;
   };
+
+  // One slot per shard: workspaces for the full and the last (partial) batch, buffers, gradient.
+  check(opt.shards >= 1 && opt.threads >= 1, "train: shards and threads must be >= 1, got ", opt.shards, " and ",
+        opt.threads);
+  using Workspace = typename nn::Network<L>::Workspace;
+  struct Shard {
+    std::vector<Workspace> ws;  // [0] full batch, [1] last batch (empty when the shard has none)
+    Eigen::MatrixXd x, y, out, dy;
+    std::vector<Index> lengths;
+    Eigen::VectorXd grad;
+    double sse = 0.0;
+  };
+  const Index K = opt.shards;
+  const Index last = static_cast<Index>(order.size()) % opt.batch;
+  auto shard_begin = [&](Index batch, Index k) {
+    return ThreadPool::block_begin(batch, static_cast<int>(K), static_cast<int>(k));
+  };
+  auto shard_size = [&](Index batch, Index k) { return shard_begin(batch, k + 1) - shard_begin(batch, k); };
+  std::vector<Shard> shards(static_cast<std::size_t>(K));
+  for (Index k = 0; k < K; ++k) {
+    auto& sh = shards[static_cast<std::size_t>(k)];
+    for (Index batch : {opt.batch, last > 0 ? last : opt.batch}) {
+      const Index n = shard_size(batch, k);
+      sh.ws.push_back(net.make_workspace(nn::Shape{steps, std::max<Index>(n, 1)}));
+    }
+    sh.grad = Eigen::VectorXd::Zero(net.param_size());
+  }
+  ThreadPool pool(static_cast<int>(std::min<Index>(opt.threads, K)));
 
   for (int epoch = 1; epoch <= opt.max_epochs; ++epoch) {
     batches.start_epoch(rng);
     double sum = 0.0;
     Index count = 0;
     for (auto idx = batches.next(); !idx.empty(); idx = batches.next()) {
-      auto& ws = static_cast<Index>(idx.size()) == opt.batch ? ws_full : ws_last;
-      detail::pack(tr, idx, steps, x, y, lengths);
-      out.resize(net.output_size(), x.cols());
-      net.forward(x, out, ws);
-      sum += detail::scaled_mse(out, y, target_scale, lengths, steps, dy);
+      const auto B = static_cast<Index>(idx.size());
+      const std::size_t slot = B == opt.batch ? 0 : 1;
+      const double entries = detail::valid_entries(tr, idx);
+      pool.run(K, [&](Index k, int) {
+        auto& sh = shards[static_cast<std::size_t>(k)];
+        const Index n = shard_size(B, k);
+        sh.sse = 0.0;
+        sh.grad.setZero();
+        if (n == 0) return;
+        detail::pack(tr, idx.subspan(static_cast<std::size_t>(shard_begin(B, k)), static_cast<std::size_t>(n)), steps,
+                     sh.x, sh.y, sh.lengths);
+        sh.out.resize(net.output_size(), sh.x.cols());
+        auto& ws = sh.ws[slot];
+        net.layer().forward(net.params(), sh.x, sh.out, ws);
+        sh.sse = detail::scaled_sse(sh.out, sh.y, target_scale, sh.lengths, steps, entries, sh.dy);
+        net.layer().backward(net.params(), ws, sh.dy, nn::no_input_grad<double>(), 0, sh.grad);
+      });
+      // Reduced in shard order, whichever thread computed which shard.
+      net.grads() = shards[0].grad;
+      double sse = shards[0].sse;
+      for (std::size_t k = 1; k < shards.size(); ++k) {
+        net.grads() += shards[k].grad;
+        sse += shards[k].sse;
+      }
+      sum += sse / entries;
       ++count;
-      net.zero_grad();
-      net.backward(ws, dy);
       if (opt.l2 > 0) nn::l2_penalty(net.params(), opt.l2, net.grads(), &mask);
       adam.step(net.params(), net.grads(), opt.learning_rate, &mask);
     }
