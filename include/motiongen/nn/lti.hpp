@@ -166,6 +166,9 @@ class Lti {
   [[nodiscard]] Index n_k() const { return nk_; }
   [[nodiscard]] bool is_fixed() const { return is_fixed_; }
   [[nodiscard]] InitialState initial_state() const { return initial_; }
+  /// The coefficient vector (the parameter slice of a trainable block, the stored one of a fixed
+  /// block), laid out as b_index / a_index say.
+  [[nodiscard]] const S* coefficients(const ParamsIn<S>& p) const { return coeffs(p); }
   /// Position of b[o][i][k] and a[o][i][j-1] in the coefficient vector (= the parameter slice).
   [[nodiscard]] Index b_index(Index o, Index i, Index k) const { return (o * in_ + i) * nb_ + k; }
   [[nodiscard]] Index a_index(Index o, Index i, Index j) const { return out_ * in_ * nb_ + (o * in_ + i) * na_ + j; }

@@ -4,6 +4,7 @@
 #include "motiongen/nn/activation.hpp"
 #include "motiongen/nn/checkpoint.hpp"
 #include "motiongen/nn/compose.hpp"
+#include "motiongen/nn/feedback.hpp"
 #include "motiongen/nn/free_vector.hpp"
 #include "motiongen/nn/layer.hpp"
 #include "motiongen/nn/linear.hpp"
