@@ -104,6 +104,41 @@ TEST(Activation, ValuesAndExtremes) {
   EXPECT_EQ(Relu<double>(4).describe(), "ReLU(4)");
 }
 
+// The Tanh layer's vectorized path (expm1-based) against std::tanh, contiguous and strided, in
+// double and float, over tiny, moderate, large, negative and non-finite inputs.
+TEST(Activation, VectorizedTanhMatchesStdTanh) {
+  const std::vector<double> values{0.0, -0.0, 1e-300, -1e-12, 1e-6, 0.3, -0.7, 1.0, 2.5, -6.0, 19.0, 30.0, -800.0,
+                                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  const Index n = static_cast<Index>(values.size());
+  MatrixX<double> x(n, 2);
+  for (Index i = 0; i < n; ++i) x(i, 0) = values[static_cast<std::size_t>(i)], x(i, 1) = -0.5 * values[static_cast<std::size_t>(i)];
+  const Tanh<double> t(n);
+  auto ws = t.make_workspace(Shape{1, 2});
+  MatrixX<double> y(n, 2);
+  t.forward(VectorX<double>(), x, y, ws);
+  MatrixX<double> big = MatrixX<double>::Zero(n + 3, 2);  // a strided output: a block of a taller matrix
+  Eigen::Ref<MatrixX<double>, 0, Eigen::OuterStride<>> yb = big.topRows(n);
+  t.forward(VectorX<double>(), x, yb, ws);
+  for (Index j = 0; j < 2; ++j)
+    for (Index i = 0; i < n; ++i) {
+      const double ref = std::tanh(x(i, j));
+      EXPECT_NEAR(y(i, j), ref, 4e-16 * std::max(1e-300, std::abs(ref)) + 1e-300) << x(i, j);
+      EXPECT_EQ(std::signbit(y(i, j)), std::signbit(ref)) << x(i, j);
+      EXPECT_EQ(yb(i, j), y(i, j));
+      EXPECT_NEAR(ws.deriv(i, j), 1.0 - ref * ref, 1e-15);
+    }
+  MatrixX<double> nan_in = MatrixX<double>::Constant(n, 2, std::nan(""));
+  t.forward(VectorX<double>(), nan_in, y, ws);
+  EXPECT_TRUE(y.array().isNaN().all());
+  const Tanh<float> tf(n);
+  auto wsf = tf.make_workspace(Shape{1, 2});
+  MatrixX<float> yf(n, 2);
+  const MatrixX<float> xf = x.cast<float>();
+  tf.forward(VectorX<float>(), xf, yf, wsf);
+  for (Index i = 0; i < n; ++i)
+    EXPECT_NEAR(yf(i, 0), std::tanh(xf(i, 0)), 3e-7f * std::max(1e-30f, std::abs(std::tanh(xf(i, 0))))) << xf(i, 0);
+}
+
 TEST(Compose, SequentialStackGradients) {
   Sequential net(Linear<double>(3, 8), Tanh<double>(8), Linear<double>(8, 6), Softplus<double>(6),
                  Linear<double>(6, 4, Init::kXavier), Sigmoid<double>(4), Linear<double>(4, 2), Elu<double>(2));

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "motiongen/nn/layer.hpp"
 
@@ -25,6 +26,18 @@ struct Tanh {
   static constexpr const char* kName = "Tanh";
   template <class S> S value(S x) const { return std::tanh(x); }
   template <class S> S deriv(S, S y) const { return S(1) - y * y; }
+  // Whole arrays at once: tanh|x| = -e / (2 + e) with e = expm1(-2|x|), accurate near 0 and
+  // without overflow for large |x|; libm's expm1 is cheaper than its tanh (EMPS model iteration
+  // 14.8 -> 13.6 ms). Eigen's vectorized exp/log form of expm1 was slower here and wrong where
+  // exp underflows. y and d are the scratch (no temporary); x must not alias them.
+  template <class X, class Y, class D>
+  void block(const X& x, Y&& y, D&& d) const {
+    using S = typename std::decay_t<X>::Scalar;
+    y = (S(-2) * x.abs()).expm1();  // e
+    d = -y / (S(2) + y);            // tanh|x|
+    y = (x < S(0)).select(-d, (x == S(0)).select(x, d));  // tanh(-0) = -0
+    d = S(1) - y.square();
+  }
 };
 struct Sigmoid {
   static constexpr const char* kName = "Sigmoid";
@@ -94,6 +107,19 @@ class Elementwise {
 
   void forward(ParamsIn<S> p, ConstMatRef<S> x, MatRef<S> y, Workspace& ws) const {
     detail::check_forward<S>(Fn::kName, n_, n_, 0, ws.deriv.cols(), p, x, y);
+    if constexpr (requires { fn_.block(x.col(0).array(), y.col(0).array(), ws.deriv.col(0).array()); }) {
+      using A = Eigen::Array<S, Eigen::Dynamic, 1>;
+      if (x.data() != y.data()) {
+        if (x.outerStride() == n_ && y.outerStride() == n_) {
+          // Contiguous: one array of n x cols entries.
+          const Index m = n_ * x.cols();
+          fn_.block(Eigen::Map<const A>(x.data(), m), Eigen::Map<A>(y.data(), m), Eigen::Map<A>(ws.deriv.data(), m));
+        } else {
+          for (Index j = 0; j < x.cols(); ++j) fn_.block(x.col(j).array(), y.col(j).array(), ws.deriv.col(j).array());
+        }
+        return;
+      }
+    }
     for (Index j = 0; j < x.cols(); ++j)
       for (Index i = 0; i < n_; ++i) {
         const S xi = x(i, j);
