@@ -185,6 +185,68 @@ Result fit_emps(Model model, const MatrixX<S>& u, const MatrixX<S>& y, const Mat
   return r;
 }
 
+// dynoNet's own EMPS protocol, as its examples/EMPS/EMPS_train.py runs it: G1(1->10, n_b = n_a = 2,
+// n_k = 1) -> F(10->20->5, tanh, PyTorch init) -> G2(5->1, 2, 2) -> cumsum * Ts, raw data (V in,
+// m out), loss 10 * MSE over the whole record, Adam lr 1e-4 with no clipping and no schedule.
+// dynoNet trains in float32; this runs in double. Every 1,000 iterations the fits on the training
+// record (what dynoNet's EMPS_test.py actually scores) and on the pulses record are written to
+// emps_dynonet_fits.csv.
+Result run_emps_dynonet(const MatrixX<S>& u, const MatrixX<S>& y, const MatrixX<S>& ut, const MatrixX<S>& yt,
+                        double ts, const examples::Options& opt, long iters) {
+  Network net(Sequential(Lti<S>(1, 10, 2, 2, 1), f_nn(10, 20, 5), Lti<S>(5, 1, 2, 2), Lti<S>::integrator(1, ts)));
+  Rng rng(opt.seed);
+  net.init(rng);
+  const Shape s{u.cols(), 1}, st{ut.cols(), 1};
+  auto ws = net.make_workspace(s);
+  auto wst = net.make_workspace(st);
+  MatrixX<S> yh(1, s.cols()), dy(1, s.cols()), yth(1, st.cols());
+  Adam<S> adam(net.param_size());
+  const double lr = g_lr_override > 0 ? g_lr_override : 1e-4;
+  Result r;
+  r.name = "EMPS (dynoNet protocol)";
+  r.params = net.param_size();
+  net.forward(u, yh, ws);
+  r.fit_train_initial = fit_index<S>(yh, y);
+  std::ofstream fits(opt.out / "emps_dynonet_fits.csv");
+  fits << "iteration,seconds,loss,fit_train_record,fit_pulses_record\n";
+  Stopwatch sw;
+  double train_seconds = 0.0;
+  const long every = std::max(1L, std::min(1000L, iters / 10));
+  for (long it = 0; it < iters; ++it) {
+    net.forward(u, yh, ws);
+    const double loss = 10.0 * mse_loss<S>(yh, y, dy);
+    dy *= 10.0;
+    check(std::isfinite(loss), "EMPS (dynoNet protocol): loss not finite at iteration ", it);
+    r.loss_history.push_back(loss);
+    net.zero_grad();
+    net.backward(ws, dy);
+    adam.step(net.params(), net.grads(), lr);
+    if ((it + 1) % every == 0 || it + 1 == iters) {
+      train_seconds += sw.seconds();
+      net.forward(u, yh, ws);
+      net.forward(ut, yth, wst);
+      const double ft = fit_index<S>(yh, y), fp = fit_index<S>(yth, yt);
+      fits << it + 1 << ',' << train_seconds << ',' << loss << ',' << ft << ',' << fp << '\n';
+      std::printf("  %s  fit train record %.1f %%, pulses record %.1f %%\n",
+                  progress_line(it + 1, iters, loss, std::nan(""), train_seconds).c_str(), ft, fp);
+      sw = Stopwatch();
+    }
+  }
+  r.iterations = iters;
+  r.train_seconds = train_seconds;
+  net.forward(u, yh, ws);
+  r.fit_train = fit_index<S>(yh, y);
+  net.forward(ut, yth, wst);
+  r.fit_test = fit_index<S>(yth, yt);
+  r.rmse_test = 1000.0 * rmse<S>(yth.rightCols(yth.cols() - 20), yt.rightCols(yt.cols() - 20));
+  r.rmse_unit = "mm (pulses record, from sample 20)";
+  r.published = "96.8 % (dynoNet; on the training record)";
+  r.published_rmse = "2.64 mm (dynoNet; training record)";
+  r.stable = all_stable(net);
+  write_series(opt.out / "emps_test.csv", yt, yth, ts);
+  return r;
+}
+
 Result run_emps(const fs::path& dir, const examples::Options& opt, long iters) {
   const auto tr = sysid::read_csv(dir / "emps_train.csv"), te = sysid::read_csv(dir / "emps_test.csv");
   const MatrixX<S> u = row_of(sysid::column(tr, "vir", dir)), y = row_of(sysid::column(tr, "qm", dir));
@@ -193,11 +255,12 @@ Result run_emps(const fs::path& dir, const examples::Options& opt, long iters) {
   const double ts = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   // Paper: G(1->20, 3rd order) -> F(20->1) -> integrator. The repository's script instead puts a
   // second G after F: G(1->10, 2nd) -> F(10->5) -> G(5->1, 2nd) -> integrator (--emps-model repo).
+  if (g_emps_model == "dynonet") return run_emps_dynonet(u, y, ut, yt, ts, opt, iters);
   if (g_emps_model == "repo")
     return fit_emps(Sequential(Standardize<S>(1), g(1, 10, 3, 2, 1), f_nn(10, 20, 5), g(5, 1, 3, 2),
                                Lti<S>::integrator(1, ts)),
                     u, y, ut, yt, ts, opt, iters);
-  check(g_emps_model == "paper", "--emps-model must be 'paper' or 'repo', got '", g_emps_model, "'");
+  check(g_emps_model == "paper", "--emps-model must be 'paper', 'repo' or 'dynonet', got '", g_emps_model, "'");
   return fit_emps(Sequential(Standardize<S>(1), g(1, 20, 4, 3, 1), f_nn(20, 20, 1), Lti<S>::integrator(1, ts)), u, y,
                   ut, yt, ts, opt, iters);
 }
@@ -282,7 +345,9 @@ int main(int argc, char** argv) {
        {"iters", "Adam iterations per dataset (default: full EMPS 10000, Bouc-Wen 5000, tanks 2000; quick 600; smoke 200)", ""},
        {"datasets", "comma-separated subset of emps,bouc_wen,tanks", "emps,bouc_wen,tanks"},
        {"lr", "Adam learning rate for every dataset (default: per dataset)", ""},
-       {"emps-model", "EMPS architecture: paper (G-F-integrator) or repo (G-F-G-integrator)", "paper"},
+       {"emps-model", "EMPS architecture: paper (G-F-integrator), repo (G-F-G-integrator), or dynonet (the repo's "
+                      "model with dynoNet's whole protocol: raw data, 10 * MSE, lr 1e-4, no clipping; use --iters 50000)",
+        "paper"},
        {"lti-init", "range of the uniform initialization of LTI coefficients", "0.01"}});
   g_lti_init = std::stod(opt.extra["lti-init"]);
   g_emps_model = opt.extra["emps-model"];
