@@ -95,6 +95,8 @@ int main(int argc, char** argv) {
        {"lti-lr", "Adam learning rate of the LTI models DWH, FIN_u-DWH, FIN_f-DWH (the thesis: 1e-4, for up to 2 h)",
         "1e-3"},
        {"dataset", "load the training dataset from this file instead of recording it", ""},
+       {"initial-state", "initial state of the DWH branches' LTI blocks: steady (steady state of the first input, "
+                         "the default) or rest (from zero in standardized units)", "steady"},
        {"threads", "training threads: every batch is cut into 2 fixed shards whose gradients are summed in order, so "
                    "the result does not depend on this", "2"}});
   try {
@@ -105,6 +107,9 @@ int main(int argc, char** argv) {
     const int seq_epochs = std::stoi(opt.extra.at("epochs")) > 0 ? std::stoi(opt.extra.at("epochs")) : opt.pick(40, 60, 3);
     const double lti_lr = std::stod(opt.extra.at("lti-lr"));
     check(lti_lr > 0, "--lti-lr must be positive");
+    const std::string initial_name = opt.extra.at("initial-state");
+    check(initial_name == "steady" || initial_name == "rest", "--initial-state must be 'steady' or 'rest', got '",
+          initial_name, "'");
     const int threads = std::stoi(opt.extra.at("threads"));
     check(threads >= 1, "--threads must be at least 1, got ", threads);
 
@@ -224,9 +229,9 @@ int main(int argc, char** argv) {
     add("MLP", mlp, false, 2e-4, 24, 1);
     auto rnn = prepared(nn::make_rnn<double>());
     add("RNN", rnn, true, 1.5e-4, 48, 2);
-    // LTI blocks on absolute joint angles start from the steady state of their first input
-    // (InitialState::kSteadyState): from rest they would ramp up from 0 rad.
-    const auto initial = nn::InitialState::kSteadyState;
+    // LTI blocks on absolute joint angles start by default from the steady state of their first
+    // input (InitialState::kSteadyState); from rest they would ramp up from the standardized 0.
+    const auto initial = initial_name == "rest" ? nn::InitialState::kRest : nn::InitialState::kSteadyState;
     auto dwh = prepared(nn::make_dwh<double>(42, 7, initial));
     add("DWH", dwh, true, lti_lr, 32, 3);
     auto fin_u = prepared(nn::make_fin_dwh<double>(42, 7, /*freeze_fin=*/false, initial));
@@ -345,6 +350,7 @@ int main(int argc, char** argv) {
     summary["dataset"] = {{"records", ds.records.size()}, {"minutes", ds.duration_s() / 60}};
     summary["test_trajectories"] = n_test;
     summary["payload_trajectories"] = n_payload;
+    summary["lti_initial_state"] = initial_name;
     Json methods = Json::object();
     for (const auto& m : kMethods) {
       Json per = Json::object();
