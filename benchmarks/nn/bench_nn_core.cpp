@@ -32,9 +32,10 @@ void BM_FmaPeak(benchmark::State& state) {
   using P = nn::detail::LanePack<S>;
   using V = typename P::V;
   constexpr int kChains = 12, kInner = 4096;
-  V acc[kChains];
-  for (int k = 0; k < kChains; ++k) acc[k] = P::splat(S(1) + S(k) * S(1e-3));
-  V m = P::splat(S(0.9999)), c = P::splat(S(1e-4));
+  V acc[kChains], m, c;
+  for (int k = 0; k < kChains; ++k) P::splat(acc[k], S(1) + S(k) * S(1e-3));
+  P::splat(m, S(0.9999));
+  P::splat(c, S(1e-4));
   benchmark::DoNotOptimize(m);
   benchmark::DoNotOptimize(c);
   for (auto _ : state) {

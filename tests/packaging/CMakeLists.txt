@@ -26,3 +26,8 @@ target_link_libraries(consumer PRIVATE motiongen::urdf)
 # Scene files (nlohmann/json) and exact checks (FCL, libccd) through their components.
 add_executable(consumer_collision collision_main.cpp)
 target_link_libraries(consumer_collision PRIVATE motiongen::scene motiongen::fcl)
+
+# The learning core with the consumer's flags and warnings as errors (no -march=native).
+add_executable(consumer_nn nn_main.cpp)
+target_link_libraries(consumer_nn PRIVATE motiongen::motiongen)
+target_compile_options(consumer_nn PRIVATE -Wall -Wextra -Wpedantic -Werror)

@@ -26,18 +26,33 @@ template <class S> inline constexpr int kLanes = static_cast<int>(64 / sizeof(S)
 
 // A lane group is two 32-byte vectors (GCC/Clang vector extensions, so the kernels vectorize
 // whatever the auto-vectorizer decides; without AVX the compiler splits each into SSE halves).
+// No function takes or returns a vector by value, so the calling convention never depends on
+// whether a translation unit was built with AVX (GCC's -Wpsabi): vectors live in locals and
+// move through these by-reference helpers.
 template <class S>
 struct LanePack {
   typedef S V __attribute__((vector_size(32)));
   static constexpr int kPer = static_cast<int>(32 / sizeof(S));  // scalars per vector
   static constexpr int kN = kLanes<S> / kPer;                     // vectors per group (2)
-  static V load(const S* p) {
-    V v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
+  static void load(V& v, const S* p) { std::memcpy(&v, p, sizeof v); }
   static void store(S* p, const V& v) { std::memcpy(p, &v, sizeof v); }
-  static V splat(S s) { return V{} + s; }
+  static void splat(V& v, S s) {
+    v = V{};
+    v += s;
+  }
+  // v = p[0] broadcast (kBcast) or the vector at p.
+  template <bool kBcast>
+  static void input(V& v, const S* p) {
+    if constexpr (kBcast) splat(v, p[0]);
+    else load(v, p);
+  }
+  // p[0..kPer) += v.
+  static void add_to(S* p, const V& v) {
+    V t;
+    load(t, p);
+    t += v;
+    store(p, t);
+  }
   static S sum(const V& v) {
     S r = 0;
     for (int q = 0; q < kPer; ++q) r += v[q];
@@ -54,24 +69,26 @@ void lti_forward_fixed(Index T, Index nk, const S* bl, const S* al, const S* in,
                        Index ats) {
   using P = LanePack<S>;
   using V = typename P::V;
-  constexpr int N = P::kN, W = P::kPer;
+  constexpr int N = P::kN, W = P::kPer, L = N * W;
   V b[NB][N], a[NA > 0 ? NA : 1][N], h[NA > 0 ? NA : 1][N];
   for (int k = 0; k < NB; ++k)
-    for (int q = 0; q < N; ++q) b[k][q] = P::load(bl + k * N * W + q * W);
+    for (int q = 0; q < N; ++q) P::load(b[k][q], bl + k * L + q * W);
   for (int j = 0; j < NA; ++j)
     for (int q = 0; q < N; ++q) {
-      a[j][q] = P::load(al + j * N * W + q * W);
+      P::load(a[j][q], al + j * L + q * W);
       h[j][q] = V{};
     }
-  auto input = [&](Index s, int q) { return kBcast ? P::splat(in[s * its]) : P::load(in + s * its + q * W); };
   auto step = [&](Index t, auto checked) {
-    V v[N];
+    V v[N], x;
     for (int q = 0; q < N; ++q) v[q] = V{};
     for (int k = 0; k < NB; ++k) {
       const Index s = t - k - nk;
       if constexpr (decltype(checked)::value)
         if (s < 0) break;
-      for (int q = 0; q < N; ++q) v[q] += b[k][q] * input(s, q);
+      for (int q = 0; q < N; ++q) {
+        P::template input<kBcast>(x, in + s * its + (kBcast ? 0 : q * W));
+        v[q] += b[k][q] * x;
+      }
     }
     // Oldest term first, so y[t-1] enters last: one FMA per step on the recurrence's chain.
     for (int j = NA - 1; j >= 0; --j)
@@ -82,7 +99,7 @@ void lti_forward_fixed(Index T, Index nk, const S* bl, const S* al, const S* in,
       for (int q = 0; q < N; ++q) h[0][q] = v[q];
     for (int q = 0; q < N; ++q) {
       P::store(out + t * ots + q * W, v[q]);
-      P::store(acc + t * ats + q * W, P::load(acc + t * ats + q * W) + v[q]);
+      P::add_to(acc + t * ats + q * W, v[q]);
     }
   };
   const Index warm = std::min<Index>(T, NB - 1 + nk);
@@ -96,21 +113,28 @@ void lti_forward_generic(Index T, Index nb, Index na, Index nk, const S* bl, con
                          S* out, Index ots, S* acc, Index ats) {
   using P = LanePack<S>;
   using V = typename P::V;
-  constexpr int N = P::kN, W = P::kPer;
+  constexpr int N = P::kN, W = P::kPer, L = N * W;
   for (Index t = 0; t < T; ++t) {
-    V v[N];
+    V v[N], c, x;
     for (int q = 0; q < N; ++q) v[q] = V{};
     for (Index k = 0; k < nb; ++k) {
       const Index s = t - k - nk;
       if (s < 0) break;
-      for (int q = 0; q < N; ++q)
-        v[q] += P::load(bl + k * N * W + q * W) * (kBcast ? P::splat(in[s * its]) : P::load(in + s * its + q * W));
+      for (int q = 0; q < N; ++q) {
+        P::load(c, bl + k * L + q * W);
+        P::template input<kBcast>(x, in + s * its + (kBcast ? 0 : q * W));
+        v[q] += c * x;
+      }
     }
     for (Index j = std::min(na, t); j >= 1; --j)
-      for (int q = 0; q < N; ++q) v[q] -= P::load(al + (j - 1) * N * W + q * W) * P::load(out + (t - j) * ots + q * W);
+      for (int q = 0; q < N; ++q) {
+        P::load(c, al + (j - 1) * L + q * W);
+        P::load(x, out + (t - j) * ots + q * W);
+        v[q] -= c * x;
+      }
     for (int q = 0; q < N; ++q) {
       P::store(out + t * ots + q * W, v[q]);
-      P::store(acc + t * ats + q * W, P::load(acc + t * ats + q * W) + v[q]);
+      P::add_to(acc + t * ats + q * W, v[q]);
     }
   }
 }
@@ -136,12 +160,12 @@ void lti_backward_fixed(Index T, Index nk, const S* bl, const S* al, const S* g,
     V a[NA > 0 ? NA : 1][N], h[NA > 0 ? NA : 1][N];
     for (int j = 0; j < NA; ++j)
       for (int q = 0; q < N; ++q) {
-        a[j][q] = P::load(al + j * L + q * W);
+        P::load(a[j][q], al + j * L + q * W);
         h[j][q] = V{};
       }
     for (Index t = T - 1; t >= 0; --t) {
       V v[N];
-      for (int q = 0; q < N; ++q) v[q] = P::load(g + t * gts + q * W);
+      for (int q = 0; q < N; ++q) P::load(v[q], g + t * gts + q * W);
       for (int j = NA - 1; j >= 0; --j)
         for (int q = 0; q < N; ++q) v[q] -= a[j][q] * h[j][q];
       for (int j = NA - 1; j >= 1; --j)
@@ -153,7 +177,7 @@ void lti_backward_fixed(Index T, Index nk, const S* bl, const S* al, const S* g,
   }
   std::fill(z + T * L, z + (T + NB + nk + NA) * L, S(0));
   if (dbl != nullptr) {
-    V db[NB][N], da[NA > 0 ? NA : 1][N];
+    V db[NB][N], da[NA > 0 ? NA : 1][N], x, y, zv;
     for (int k = 0; k < NB; ++k)
       for (int q = 0; q < N; ++q) db[k][q] = V{};
     for (int j = 0; j < NA; ++j)
@@ -161,34 +185,43 @@ void lti_backward_fixed(Index T, Index nk, const S* bl, const S* al, const S* g,
     for (Index s = 0; s < T; ++s) {
       const S* zs = z + (s + nk) * L;
       for (int q = 0; q < N; ++q) {
-        const V x = kBcast ? P::splat(w[s * wts]) : P::load(w + s * wts + q * W);
-        const V y = P::load(yc + s * L + q * W);
-        for (int k = 0; k < NB; ++k) db[k][q] += P::load(zs + k * L + q * W) * x;
-        for (int j = 0; j < NA; ++j) da[j][q] += P::load(z + (s + j + 1) * L + q * W) * y;
+        P::template input<kBcast>(x, w + s * wts + (kBcast ? 0 : q * W));
+        P::load(y, yc + s * L + q * W);
+        for (int k = 0; k < NB; ++k) {
+          P::load(zv, zs + k * L + q * W);
+          db[k][q] += zv * x;
+        }
+        for (int j = 0; j < NA; ++j) {
+          P::load(zv, z + (s + j + 1) * L + q * W);
+          da[j][q] += zv * y;
+        }
       }
     }
     for (int k = 0; k < NB; ++k)
-      for (int q = 0; q < N; ++q) P::store(dbl + k * L + q * W, P::load(dbl + k * L + q * W) + db[k][q]);
+      for (int q = 0; q < N; ++q) P::add_to(dbl + k * L + q * W, db[k][q]);
     for (int j = 0; j < NA; ++j)
-      for (int q = 0; q < N; ++q) P::store(dal + j * L + q * W, P::load(dal + j * L + q * W) - da[j][q]);
+      for (int q = 0; q < N; ++q) P::add_to(dal + j * L + q * W, -da[j][q]);
   }
   if (du != nullptr) {
-    V b[NB][N];
+    V b[NB][N], zv;
     for (int k = 0; k < NB; ++k)
-      for (int q = 0; q < N; ++q) b[k][q] = P::load(bl + k * L + q * W);
+      for (int q = 0; q < N; ++q) P::load(b[k][q], bl + k * L + q * W);
     for (Index s = 0; s < T; ++s) {
       const S* zs = z + (s + nk) * L;
       V dw[N];
       for (int q = 0; q < N; ++q) {
         dw[q] = V{};
-        for (int k = 0; k < NB; ++k) dw[q] += b[k][q] * P::load(zs + k * L + q * W);
+        for (int k = 0; k < NB; ++k) {
+          P::load(zv, zs + k * L + q * W);
+          dw[q] += b[k][q] * zv;
+        }
       }
       if constexpr (kBcast) {
-        V sum = dw[0];
-        for (int q = 1; q < N; ++q) sum += dw[q];
-        du[s * duts] += P::sum(sum);
+        V total = dw[0];
+        for (int q = 1; q < N; ++q) total += dw[q];
+        du[s * duts] += P::sum(total);
       } else {
-        for (int q = 0; q < N; ++q) P::store(du + s * duts + q * W, P::load(du + s * duts + q * W) + dw[q]);
+        for (int q = 0; q < N; ++q) P::add_to(du + s * duts + q * W, dw[q]);
       }
     }
   }
@@ -201,11 +234,16 @@ void lti_backward_generic(Index T, Index nb, Index na, Index nk, const S* bl, co
   using P = LanePack<S>;
   using V = typename P::V;
   constexpr int N = P::kN, W = P::kPer, L = N * W;
+  V c, x;
   for (Index t = T - 1; t >= 0; --t)
     for (int q = 0; q < N; ++q) {
-      V v = P::load(g + t * gts + q * W);
-      for (Index j = std::min(na, T - 1 - t); j >= 1; --j)
-        v -= P::load(al + (j - 1) * L + q * W) * P::load(z + (t + j) * L + q * W);
+      V v;
+      P::load(v, g + t * gts + q * W);
+      for (Index j = std::min(na, T - 1 - t); j >= 1; --j) {
+        P::load(c, al + (j - 1) * L + q * W);
+        P::load(x, z + (t + j) * L + q * W);
+        v -= c * x;
+      }
       P::store(z + t * L + q * W, v);
     }
   std::fill(z + T * L, z + (T + lti_z_padding(nb, na, nk)) * L, S(0));
@@ -213,14 +251,21 @@ void lti_backward_generic(Index T, Index nb, Index na, Index nk, const S* bl, co
     for (int q = 0; q < N; ++q) {
       for (Index k = 0; k < nb; ++k) {
         V acc{};
-        for (Index s = 0; s + k + nk < T; ++s)
-          acc += P::load(z + (s + k + nk) * L + q * W) * (kBcast ? P::splat(w[s * wts]) : P::load(w + s * wts + q * W));
-        P::store(dbl + k * L + q * W, P::load(dbl + k * L + q * W) + acc);
+        for (Index s = 0; s + k + nk < T; ++s) {
+          P::load(c, z + (s + k + nk) * L + q * W);
+          P::template input<kBcast>(x, w + s * wts + (kBcast ? 0 : q * W));
+          acc += c * x;
+        }
+        P::add_to(dbl + k * L + q * W, acc);
       }
       for (Index j = 1; j <= na; ++j) {
         V acc{};
-        for (Index s = 0; s + j < T; ++s) acc += P::load(z + (s + j) * L + q * W) * P::load(yc + s * L + q * W);
-        P::store(dal + (j - 1) * L + q * W, P::load(dal + (j - 1) * L + q * W) - acc);
+        for (Index s = 0; s + j < T; ++s) {
+          P::load(c, z + (s + j) * L + q * W);
+          P::load(x, yc + s * L + q * W);
+          acc += c * x;
+        }
+        P::add_to(dal + (j - 1) * L + q * W, -acc);
       }
     }
   if (du != nullptr)
@@ -228,14 +273,18 @@ void lti_backward_generic(Index T, Index nb, Index na, Index nk, const S* bl, co
       V dw[N];
       for (int q = 0; q < N; ++q) {
         dw[q] = V{};
-        for (Index k = 0; k < nb; ++k) dw[q] += P::load(bl + k * L + q * W) * P::load(z + (s + k + nk) * L + q * W);
+        for (Index k = 0; k < nb; ++k) {
+          P::load(c, bl + k * L + q * W);
+          P::load(x, z + (s + k + nk) * L + q * W);
+          dw[q] += c * x;
+        }
       }
       if constexpr (kBcast) {
-        V t = dw[0];
-        for (int q = 1; q < N; ++q) t += dw[q];
-        du[s * duts] += P::sum(t);
+        V total = dw[0];
+        for (int q = 1; q < N; ++q) total += dw[q];
+        du[s * duts] += P::sum(total);
       } else {
-        for (int q = 0; q < N; ++q) P::store(du + s * duts + q * W, P::load(du + s * duts + q * W) + dw[q]);
+        for (int q = 0; q < N; ++q) P::add_to(du + s * duts + q * W, dw[q]);
       }
     }
 }
