@@ -175,11 +175,13 @@ int main(int argc, char** argv) {
     // ---- training ------------------------------------------------------------------------------
     std::ofstream losses(opt.out / "losses.csv");
     losses << "model,epoch,train,validation\n";
-    auto progress_for = [&](const std::string& name) {
-      return [&, name](int epoch, double tr, double va, double s) {
+    // The epoch limit gives the time left (an upper bound: early stopping can end sooner).
+    auto progress_for = [&](const std::string& name, int max_epochs) {
+      return [&, name, max_epochs](int epoch, double tr, double va, double s) {
         losses << name << ',' << epoch << ',' << tr << ',' << va << '\n';
         if (terminal())
-          std::printf("\r  %-10s %s", name.c_str(), nn::progress_line(epoch, 0, tr, va, s).c_str()), std::fflush(stdout);
+          std::printf("\r  %-10s %s", name.c_str(), nn::progress_line(epoch, max_epochs, tr, va, s).c_str()),
+              std::fflush(stdout);
       };
     };
     auto options = [&](double lr, Index batch, bool sequences, std::uint64_t stream) {
@@ -205,14 +207,16 @@ int main(int argc, char** argv) {
     nn::Network fin(tracking::standardized(nn::make_fin<double>()));
     fin.init(init_rng);
     tracking::set_statistics(fin, sx, sy);
-    const auto fin_report = tracking::train(fin, fwd_tr, fwd_va, sy.scale, options(1e-4, 32, false, 0), progress_for("FIN"));
+    const auto fin_report = tracking::train(fin, fwd_tr, fwd_va, sy.scale, options(1e-4, 32, false, 0),
+                                           progress_for("FIN", options(1e-4, 32, false, 0).max_epochs));
     report_line("FIN", fin_report);
 
     std::vector<Corrector> correctors;
     // Trains one correction model on the inverted data and registers its command function.
     auto add = [&]<class L>(const std::string& name, nn::Network<L>& net, bool sequence, double lr, Index batch,
                             std::uint64_t stream) {
-      Corrector c{name, {}, tracking::train(net, inv_tr, inv_va, sy.scale, options(lr, batch, sequence, stream), progress_for(name))};
+      const auto o = options(lr, batch, sequence, stream);
+      Corrector c{name, {}, tracking::train(net, inv_tr, inv_va, sy.scale, o, progress_for(name, o.max_epochs))};
       report_line(name, c.report);
       c.command = [&net, sequence](const JointTrajectory& R) {
         return tracking::corrected_command(net, sequence, R.q(), R.qd(), R.qdd());
@@ -261,6 +265,7 @@ int main(int argc, char** argv) {
       Rng test_rng = rng.split(100);  // the same unseen trajectories for every payload (its first ones)
       Rng plant_rng = rng.split(200 + static_cast<std::uint64_t>(payload * 100));
       const int n = payload > 0 ? n_payload : n_test;
+      const nn::Stopwatch eval_clock;
       for (int k = 0; k < n; ++k) {
         const auto tr = generator.sample(test_rng, 1.0, collision_free);
         const auto& R = tr.reference;
@@ -295,7 +300,12 @@ int main(int argc, char** argv) {
                       << po.y() << ',' << po.z() << '\n';
             }
         }
-        if (terminal()) std::printf("\r  evaluating payload %.2f kg: %d / %d", payload, k + 1, n), std::fflush(stdout);
+        if (terminal()) {
+          const double spent = eval_clock.seconds();
+          std::printf("\r  evaluating payload %.2f kg: %d / %d, %.0f s, about %.0f s left", payload, k + 1, n, spent,
+                      spent / (k + 1) * (n - k - 1));
+          std::fflush(stdout);
+        }
       }
       if (terminal()) std::printf("\n");
     }

@@ -221,6 +221,10 @@ TEST(Training, SplitBatchesPackingEarlyStopping) {
   const auto line = progress_line(3, 10, 1e-3, 2e-3, 1.25);
   EXPECT_NE(line.find("epoch     3/10"), std::string::npos) << line;
   EXPECT_NE(line.find("val 2.0000e-03"), std::string::npos) << line;
+  EXPECT_NE(line.find("at most 3 s left"), std::string::npos) << line;  // 1.25 s / 3 epochs x 7 left
+  const auto open_ended = progress_line(3, 0, 1e-3, std::nan(""), 1.25);
+  EXPECT_NE(open_ended.find("epoch     3  train"), std::string::npos) << open_ended;
+  EXPECT_EQ(open_ended.find("left"), std::string::npos) << open_ended;
 }
 
 // A training loop of the usual shape (shuffled mini-batches, input noise from the loop's Rng,

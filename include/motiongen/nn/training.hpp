@@ -173,14 +173,24 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-/// "epoch   12/100  train 1.234e-03  val 2.345e-03  3.2 s" (val omitted when NaN).
+/// "epoch   12/100  train 1.234e-03  val 2.345e-03  3.2 s, at most 23 s left" (val omitted when
+/// NaN; with epochs = 0, no limit: "epoch   12  ...", no time left).
 inline std::string progress_line(long epoch, long epochs, double train_loss, double val_loss, double seconds) {
-  char buf[160];
+  char buf[200];
+  char total[32] = "";
+  char left[48] = "";
+  if (epochs > 0) {
+    std::snprintf(total, sizeof total, "/%ld", epochs);
+    // At the pace so far; early stopping can only end sooner.
+    if (epoch > 0 && epoch < epochs)
+      std::snprintf(left, sizeof left, ", at most %.0f s left",
+                    seconds / static_cast<double>(epoch) * static_cast<double>(epochs - epoch));
+  }
   if (std::isnan(val_loss))
-    std::snprintf(buf, sizeof buf, "epoch %5ld/%ld  train %.4e  %.1f s", epoch, epochs, train_loss, seconds);
+    std::snprintf(buf, sizeof buf, "epoch %5ld%s  train %.4e  %.1f s%s", epoch, total, train_loss, seconds, left);
   else
-    std::snprintf(buf, sizeof buf, "epoch %5ld/%ld  train %.4e  val %.4e  %.1f s", epoch, epochs, train_loss, val_loss,
-                  seconds);
+    std::snprintf(buf, sizeof buf, "epoch %5ld%s  train %.4e  val %.4e  %.1f s%s", epoch, total, train_loss, val_loss,
+                  seconds, left);
   return buf;
 }
 

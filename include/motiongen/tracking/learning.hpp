@@ -288,7 +288,7 @@ TrainReport train(nn::Network<L>& net, const SupervisedData& train_set, const Su
         opt.threads);
   using Workspace = typename nn::Network<L>::Workspace;
   struct Shard {
-    std::vector<Workspace> ws;  // [0] full batch, [1] last batch (empty when the shard has none)
+    std::vector<Workspace> ws;  // [0] full batch, [1] last batch (batch 1, unused, when the shard has none)
     Eigen::MatrixXd x, y, out, dy;
     std::vector<Index> lengths;
     Eigen::VectorXd grad;
