@@ -53,6 +53,17 @@ struct LanePack {
     t += v;
     store(p, t);
   }
+  // One step's input gradient: dw added lane by lane, or (broadcast input) its lane sum to p[0].
+  template <bool kBcast>
+  static void add_input_grad(S* p, const V (&dw)[kN]) {
+    if constexpr (kBcast) {
+      V total = dw[0];
+      for (int q = 1; q < kN; ++q) total += dw[q];
+      p[0] += sum(total);
+    } else {
+      for (int q = 0; q < kN; ++q) add_to(p + q * kPer, dw[q]);
+    }
+  }
   static S sum(const V& v) {
     S r = 0;
     for (int q = 0; q < kPer; ++q) r += v[q];
@@ -216,13 +227,7 @@ void lti_backward_fixed(Index T, Index nk, const S* bl, const S* al, const S* g,
           dw[q] += b[k][q] * zv;
         }
       }
-      if constexpr (kBcast) {
-        V total = dw[0];
-        for (int q = 1; q < N; ++q) total += dw[q];
-        du[s * duts] += P::sum(total);
-      } else {
-        for (int q = 0; q < N; ++q) P::add_to(du + s * duts + q * W, dw[q]);
-      }
+      P::template add_input_grad<kBcast>(du + s * duts, dw);
     }
   }
 }
@@ -279,13 +284,7 @@ void lti_backward_generic(Index T, Index nb, Index na, Index nk, const S* bl, co
           dw[q] += c * x;
         }
       }
-      if constexpr (kBcast) {
-        V total = dw[0];
-        for (int q = 1; q < N; ++q) total += dw[q];
-        du[s * duts] += P::sum(total);
-      } else {
-        for (int q = 0; q < N; ++q) P::add_to(du + s * duts + q * W, dw[q]);
-      }
+      P::template add_input_grad<kBcast>(du + s * duts, dw);
     }
 }
 
