@@ -104,8 +104,9 @@ TEST(Activation, ValuesAndExtremes) {
   EXPECT_EQ(Relu<double>(4).describe(), "ReLU(4)");
 }
 
-// The Tanh layer's vectorized path (expm1-based) against std::tanh, contiguous and strided, in
-// double and float, over tiny, moderate, large, negative and non-finite inputs.
+// The Tanh layer's vectorized path against std::tanh, contiguous and strided, in double and float,
+// over tiny, moderate, large, negative and non-finite inputs, and a dense sweep across the switch
+// between the series and the exp form at |x| = 0.1: within 5 ulp (double) / 4 ulp (float).
 TEST(Activation, VectorizedTanhMatchesStdTanh) {
   const std::vector<double> values{0.0, -0.0, 1e-300, -1e-12, 1e-6, 0.3, -0.7, 1.0, 2.5, -6.0, 19.0, 30.0, -800.0,
                                    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
@@ -122,7 +123,7 @@ TEST(Activation, VectorizedTanhMatchesStdTanh) {
   for (Index j = 0; j < 2; ++j)
     for (Index i = 0; i < n; ++i) {
       const double ref = std::tanh(x(i, j));
-      EXPECT_NEAR(y(i, j), ref, 4e-16 * std::max(1e-300, std::abs(ref)) + 1e-300) << x(i, j);
+      EXPECT_NEAR(y(i, j), ref, 5 * 2.23e-16 * std::max(1e-300, std::abs(ref)) + 1e-300) << x(i, j);
       EXPECT_EQ(std::signbit(y(i, j)), std::signbit(ref)) << x(i, j);
       EXPECT_EQ(yb(i, j), y(i, j));
       EXPECT_NEAR(ws.deriv(i, j), 1.0 - ref * ref, 1e-15);
@@ -136,7 +137,32 @@ TEST(Activation, VectorizedTanhMatchesStdTanh) {
   const MatrixX<float> xf = x.cast<float>();
   tf.forward(VectorX<float>(), xf, yf, wsf);
   for (Index i = 0; i < n; ++i)
-    EXPECT_NEAR(yf(i, 0), std::tanh(xf(i, 0)), 3e-7f * std::max(1e-30f, std::abs(std::tanh(xf(i, 0))))) << xf(i, 0);
+    EXPECT_NEAR(yf(i, 0), std::tanh(xf(i, 0)), 4 * 1.2e-7f * std::max(1e-30f, std::abs(std::tanh(xf(i, 0))))) << xf(i, 0);
+  // Sweep: 4,001 log-spaced magnitudes from 1e-8 to 40, both signs, one contiguous array.
+  const Index m = 4001;
+  MatrixX<double> xs(2, m);
+  for (Index k = 0; k < m; ++k) {
+    const double v = 1e-8 * std::pow(40.0 / 1e-8, static_cast<double>(k) / static_cast<double>(m - 1));
+    xs(0, k) = v, xs(1, k) = -v;
+  }
+  const Tanh<double> t2(2);
+  auto ws2 = t2.make_workspace(Shape{1, m});
+  MatrixX<double> ys(2, m);
+  t2.forward(VectorX<double>(), xs, ys, ws2);
+  const Tanh<float> t2f(2);
+  auto ws2f = t2f.make_workspace(Shape{1, m});
+  const MatrixX<float> xsf = xs.cast<float>();
+  MatrixX<float> ysf(2, m);
+  t2f.forward(VectorX<float>(), xsf, ysf, ws2f);
+  double worst = 0.0, worst_f = 0.0;
+  for (Index k = 0; k < m; ++k)
+    for (Index i = 0; i < 2; ++i) {
+      const double ref = std::tanh(xs(i, k)), ref_f = std::tanh(static_cast<double>(xsf(i, k)));
+      worst = std::max(worst, std::abs(ys(i, k) - ref) / std::abs(ref));
+      worst_f = std::max(worst_f, std::abs(static_cast<double>(ysf(i, k)) - ref_f) / std::abs(ref_f));
+    }
+  EXPECT_LE(worst, 5 * 2.23e-16);
+  EXPECT_LE(worst_f, 4 * 1.2e-7);
 }
 
 TEST(Compose, SequentialStackGradients) {

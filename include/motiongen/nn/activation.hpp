@@ -7,6 +7,7 @@
 // the derivative of the right-hand piece is used, as PyTorch does for ReLU (0 at 0).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <type_traits>
@@ -26,16 +27,28 @@ struct Tanh {
   static constexpr const char* kName = "Tanh";
   template <class S> S value(S x) const { return std::tanh(x); }
   template <class S> S deriv(S, S y) const { return S(1) - y * y; }
-  // Whole arrays at once: tanh|x| = -e / (2 + e) with e = expm1(-2|x|), accurate near 0 and
-  // without overflow for large |x|; libm's expm1 is cheaper than its tanh (EMPS model iteration
-  // 14.8 -> 13.6 ms). Eigen's vectorized exp/log form of expm1 was slower here and wrong where
-  // exp underflows. y and d are the scratch (no temporary); x must not alias them.
+  // Whole arrays at once, vectorized (the static blocks of a long-record model spend most of their
+  // time here: libm's scalar expm1 took 19 % of a Bouc-Wen iteration). float: Eigen's vectorized
+  // rational tanh. double: with e = exp(-2|x|) (Eigen's vectorized exp),
+  //   tanh|x| = (1 - e) / (1 + e)                               for |x| >= 0.1,
+  //   tanh x  = x (1 - x^2/3 + 2x^4/15 - ... + 21844 x^12/6081075)  for |x| < 0.1
+  // (Taylor series to x^13; the next term is below 2e-17 relative there), so 1 - e never cancels
+  // badly: within 5 ulp of std::tanh (tested), -0 and NaN kept, +-1 for |x| beyond exp's range.
+  // y and d are the scratch (no temporary); x must not alias them.
   template <class X, class Y, class D>
   void block(const X& x, Y&& y, D&& d) const {
     using S = typename std::decay_t<X>::Scalar;
-    y = (S(-2) * x.abs()).expm1();  // e
-    d = -y / (S(2) + y);            // tanh|x|
-    y = (x < S(0)).select(-d, (x == S(0)).select(x, d));  // tanh(-0) = -0
+    if constexpr (std::is_same_v<S, float>) {
+      y = x.tanh();
+    } else {
+      d = (S(-2) * x.abs()).exp();
+      y = (S(1) - d) / (S(1) + d);  // tanh|x|
+      d = x.square();
+      const S c1 = S(-1) / S(3), c2 = S(2) / S(15), c3 = S(-17) / S(315), c4 = S(62) / S(2835),
+              c5 = S(-1382) / S(155925), c6 = S(21844) / S(6081075);
+      d = x * (S(1) + d * (c1 + d * (c2 + d * (c3 + d * (c4 + d * (c5 + d * c6))))));
+      y = (x.abs() < S(0.1)).select(d, (x < S(0)).select(-y, y));
+    }
     d = S(1) - y.square();
   }
 };
@@ -111,9 +124,14 @@ class Elementwise {
       using A = Eigen::Array<S, Eigen::Dynamic, 1>;
       if (x.data() != y.data()) {
         if (x.outerStride() == n_ && y.outerStride() == n_) {
-          // Contiguous: one array of n x cols entries.
+          // Contiguous: n x cols entries in chunks that stay in L1 across the block's passes (one
+          // pass per expression over a long record's megabytes was memory-bound).
           const Index m = n_ * x.cols();
-          fn_.block(Eigen::Map<const A>(x.data(), m), Eigen::Map<A>(y.data(), m), Eigen::Map<A>(ws.deriv.data(), m));
+          for (Index k0 = 0; k0 < m; k0 += kChunk) {
+            const Index c = std::min(kChunk, m - k0);
+            fn_.block(Eigen::Map<const A>(x.data() + k0, c), Eigen::Map<A>(y.data() + k0, c),
+                      Eigen::Map<A>(ws.deriv.data() + k0, c));
+          }
         } else {
           for (Index j = 0; j < x.cols(); ++j) fn_.block(x.col(j).array(), y.col(j).array(), ws.deriv.col(j).array());
         }
@@ -137,6 +155,7 @@ class Elementwise {
   }
 
  private:
+  static constexpr Index kChunk = 512;  // entries: 3 arrays x 4 KiB (double) in L1
   Index n_;
   Fn fn_;
 };
