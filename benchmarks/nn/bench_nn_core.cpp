@@ -5,6 +5,7 @@
 //   * MLP 42 -> 64 -> 32 -> 14 forward + backward, batch 32;
 //   * one Adam step on the FIN-DWH parameter vector (13,380 parameters);
 //   * FIN-DWH inference for one 90-step trajectory (thesis: 0.085 s on an i7-6700HQ);
+//   * the long single record: a WH model on 65,000 samples, dynoNet's Bouc-Wen model on 40,960;
 //   * the core's multiply-add peak (BM_FmaPeak), the yardstick for the kernels' MAC/s counters.
 #include <benchmark/benchmark.h>
 
@@ -139,6 +140,61 @@ void BM_EmpsModelIteration(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EmpsModelIteration)->Unit(benchmark::kMillisecond);
+
+// The long single record (issue 12): a Wiener-Hammerstein model G(1 -> 8, n_b = n_a = 3, n_k = 1)
+// -> F(8 -> 16 -> 8, tanh) -> G(8 -> 1, 3, 3) on one 65,000-sample sequence (B = 1), forward +
+// backward: the shape on which dynoNet's PyTorch code took 605 s for 10,000 iterations (60.5 ms
+// per iteration, measured by the issue's author, not here).
+// Argument 0: the default lane mapping (time lanes where kAuto picks them); 1: output lanes, the
+// mapping kAuto picked for batch 1 before time lanes existed (the baseline of the same run).
+template <class S>
+Lti<S> lanes(Lti<S> l, const benchmark::State& state) {
+  if (state.range(0) == 1) l.set_lanes(Lti<S>::Lanes::kOutputs);
+  return l;
+}
+
+template <class S>
+void BM_LongRecordWH(benchmark::State& state) {
+  Network net(Sequential(lanes(Lti<S>(1, 8, 3, 3, 1), state), Linear<S>(8, 16), Tanh<S>(16), Linear<S>(16, 8),
+                         lanes(Lti<S>(8, 1, 3, 3), state)));
+  Rng rng(1);
+  net.init(rng);
+  const Shape s{65000, 1};
+  auto ws = net.make_workspace(s);
+  const MatrixX<S> x = pool<S>(1, s.cols(), 2), dy = pool<S>(1, s.cols(), 3);
+  MatrixX<S> y(1, s.cols());
+  for (auto _ : state) {
+    net.forward(x, y, ws);
+    net.backward(ws, dy);
+    benchmark::DoNotOptimize(net.grads().data());
+  }
+}
+BENCHMARK(BM_LongRecordWH<float>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LongRecordWH<double>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// dynoNet's Bouc-Wen model (examples/BW/BW_train.py; sysid_benchmarks --bw-model dynonet) on its
+// whole 40,960-sample training record as one sequence: G1(1->8, 3, 3, n_k = 1) -> F1(8->10->4) ->
+// G2(4->4, 3, 3) -> F2(4->10->1), plus G3(1->1, 2, 2, n_k = 1); forward + backward.
+template <class S>
+void BM_BoucWenModelIteration(benchmark::State& state) {
+  using F = Sequential<Linear<S>, Tanh<S>, Linear<S>>;
+  Network net(Sum(Sequential(lanes(Lti<S>(1, 8, 3, 3, 1), state), F(Linear<S>(8, 10), Tanh<S>(10), Linear<S>(10, 4)),
+                             lanes(Lti<S>(4, 4, 3, 3), state), F(Linear<S>(4, 10), Tanh<S>(10), Linear<S>(10, 1))),
+                  lanes(Lti<S>(1, 1, 2, 2, 1), state)));
+  Rng rng(1);
+  net.init(rng);
+  const Shape s{40960, 1};
+  auto ws = net.make_workspace(s);
+  const MatrixX<S> x = pool<S>(1, s.cols(), 2), dy = pool<S>(1, s.cols(), 3);
+  MatrixX<S> y(1, s.cols());
+  for (auto _ : state) {
+    net.forward(x, y, ws);
+    net.backward(ws, dy);
+    benchmark::DoNotOptimize(net.grads().data());
+  }
+}
+BENCHMARK(BM_BoucWenModelIteration<float>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoucWenModelIteration<double>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -103,6 +103,117 @@ TEST(Lti, ForwardMatchesDirectFormIir) {
         }
 }
 
+// Time lanes (one long sequence cut into 32 chunks of doubles run as lanes, nn/lti_time.hpp):
+// forward against the direct form, from rest and from steady state, on records whose chunks are
+// as short as the lags allow (197 steps: 7 per chunk) and longer (1,000 and 2,500 steps, the
+// last chunk padded); an integrator's pole at 1; gradients against finite differences.
+TEST(Lti, TimeLanesMatchDirectFormAndFiniteDifferences) {
+  std::vector<Config> configs(std::begin(kConfigs), std::end(kConfigs));
+  configs.push_back({8, 1, 3, 3, 0});
+  configs.push_back({4, 4, 3, 3, 1});
+  for (const auto& cf : configs)
+    for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState})
+      for (Index T : {197, 1000, 2500}) {
+        Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
+        l.set_lanes(Lanes::kTime);
+        const Shape s{T, 1};
+        const VectorX<double> c = stable_coefficients(l, 3);
+        const MatrixX<double> x = random_input(cf.in, s.cols(), 4);
+        auto ws = l.make_workspace(s);
+        EXPECT_TRUE(ws.time_lanes);
+        MatrixX<double> y(cf.out, s.cols());
+        l.forward(c, x, y, ws);
+        const MatrixX<double> ref = reference_forward(l, c, x, s, ic == InitialState::kSteadyState);
+        EXPECT_LT((y - ref).norm(), 1e-12 * (1 + ref.norm())) << l.describe() << " T=" << T;
+      }
+  double worst = 0.0;
+  for (const auto& cf : kConfigs)
+    for (InitialState ic : {InitialState::kRest, InitialState::kSteadyState}) {
+      Lti<double> l(cf.in, cf.out, cf.nb, cf.na, cf.nk, ic);
+      l.set_lanes(Lanes::kTime);
+      const VectorX<double> c = stable_coefficients(l, 8);
+      const auto e = gradient_errors(l, Shape{197, 1}, c, random_input(cf.in, 197, 9));
+      EXPECT_LT(e.params, 1e-6) << l.describe();
+      EXPECT_LT(e.input, 1e-6) << l.describe();
+      worst = std::max({worst, e.params, e.input});
+    }
+  std::printf("[lti time lanes] worst gradient relative error %.3g\n", worst);
+  // The integrator (a = -1) over 5,000 steps: a running sum, exactly what the chunks must carry.
+  auto integ = Lti<double>::integrator(1, 0.5);
+  integ.set_lanes(Lanes::kTime);
+  const MatrixX<double> u = random_input(1, 5000, 2);
+  auto wsi = integ.make_workspace(Shape{5000, 1});
+  MatrixX<double> yi(1, 5000);
+  integ.forward(VectorX<double>(), u, yi, wsi);
+  double cum = 0.0, err = 0.0;
+  for (Index t = 0; t < 5000; ++t) {
+    cum += 0.5 * u(0, t);
+    err = std::max(err, std::abs(yi(0, t) - cum));
+  }
+  EXPECT_LT(err, 1e-11);
+}
+
+// Batch and time lanes agree on a long record (parameters and input gradients too); kAuto takes
+// time lanes for one long sequence whose outputs fill at most half a vector, not for a batch or a
+// short record; forcing them where they cannot work is an error naming why.
+TEST(Lti, TimeLanesAgreeWithBatchLanesAndAreChosenForOneLongRecord) {
+  for (Index T : {Index{4000}, Index{7777}}) {
+    Lti<double> lb(3, 2, 3, 3, 1), lt(3, 2, 3, 3, 1);
+    lb.set_lanes(Lanes::kBatch);
+    lt.set_lanes(Lanes::kTime);
+    const VectorX<double> c = stable_coefficients(lb, 11);
+    const MatrixX<double> x = random_input(3, T, 12), dy = random_input(2, T, 13);
+    auto wb = lb.make_workspace(Shape{T, 1});
+    auto wt = lt.make_workspace(Shape{T, 1});
+    MatrixX<double> yb(2, T), yt(2, T), dxb(3, T), dxt(3, T);
+    VectorX<double> gb = VectorX<double>::Zero(c.size()), gt = VectorX<double>::Zero(c.size());
+    lb.forward(c, x, yb, wb);
+    lt.forward(c, x, yt, wt);
+    lb.backward(c, wb, dy, dxb, 0, gb);
+    lt.backward(c, wt, dy, dxt, 0, gt);
+    EXPECT_LT((yb - yt).norm(), 1e-12 * yb.norm());
+    EXPECT_LT((gb - gt).norm(), 1e-11 * gb.norm());
+    EXPECT_LT((dxb - dxt).norm(), 1e-12 * dxb.norm());
+  }
+  const Index long_t = Lti<double>::kTimeLanesMinSteps;
+  EXPECT_TRUE(Lti<double>(8, 1, 3, 3).make_workspace(Shape{long_t, 1}).time_lanes);
+  EXPECT_FALSE(Lti<double>(8, 1, 3, 3).make_workspace(Shape{long_t - 1, 1}).time_lanes);
+  EXPECT_FALSE(Lti<double>(8, 1, 3, 3).make_workspace(Shape{long_t, 2}).time_lanes);
+  EXPECT_FALSE(Lti<double>(1, 8, 3, 3).make_workspace(Shape{long_t, 1}).time_lanes);  // 8 outputs fill 8 doubles
+  EXPECT_TRUE(Lti<float>(1, 8, 3, 3).make_workspace(Shape{Lti<float>::kTimeLanesMinSteps, 1}).time_lanes);
+  Lti<double> forced(1, 1, 2, 2, 1);
+  forced.set_lanes(Lanes::kTime);
+  EXPECT_THROW((void)forced.make_workspace(Shape{100, 2}), Error);  // a batch
+  EXPECT_THROW((void)forced.make_workspace(Shape{60, 1}), Error);   // 2 steps per chunk < n_b + n_k = 3
+  // Float time lanes against double, and no allocation in forward + backward.
+  Lti<float> lf(4, 4, 3, 3, 1);
+  lf.set_lanes(Lti<float>::Lanes::kTime);
+  Lti<double> ld(4, 4, 3, 3, 1);
+  ld.set_lanes(Lanes::kTime);
+  const VectorX<double> c = stable_coefficients(ld, 5);
+  const Index T = 9000;
+  const MatrixX<double> x = random_input(4, T, 6), dy = random_input(4, T, 7);
+  auto wd = ld.make_workspace(Shape{T, 1});
+  auto wf = lf.make_workspace(Shape{T, 1});
+  MatrixX<double> yd(4, T), dxd(4, T);
+  MatrixX<float> yf(4, T), dxf(4, T);
+  VectorX<double> gd = VectorX<double>::Zero(c.size());
+  VectorX<float> gf = VectorX<float>::Zero(c.size());
+  const VectorX<float> cf = c.cast<float>();
+  const MatrixX<float> xf = x.cast<float>(), dyf = dy.cast<float>();
+  {
+    motiongen::test::AllocationCounter guard;
+    ld.forward(c, x, yd, wd);
+    ld.backward(c, wd, dy, dxd, 0, gd);
+    lf.forward(cf, xf, yf, wf);
+    lf.backward(cf, wf, dyf, dxf, 0, gf);
+    EXPECT_EQ(guard.count(), 0u);
+  }
+  EXPECT_LT((yf.cast<double>() - yd).norm() / yd.norm(), 1e-5);
+  EXPECT_LT((gf.cast<double>() - gd).norm() / gd.norm(), 1e-4);
+  EXPECT_LT((dxf.cast<double>() - dxd).norm() / dxd.norm(), 1e-5);
+}
+
 TEST(Lti, SteadyStateMeansConstantInputGivesConstantOutput) {
   const Lti<double> l(2, 2, 3, 2, 1, InitialState::kSteadyState);
   const VectorX<double> c = stable_coefficients(l, 5);

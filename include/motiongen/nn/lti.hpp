@@ -36,6 +36,7 @@
 #include "motiongen/nn/compose.hpp"
 #include "motiongen/nn/layer.hpp"
 #include "motiongen/nn/lti_kernels.hpp"
+#include "motiongen/nn/lti_time.hpp"
 
 namespace motiongen::nn {
 
@@ -96,14 +97,19 @@ class Lti {
  public:
   using Scalar = S;
 
-  /// How lanes of the vectorized kernels map to the batch (lti_kernels.hpp): kAuto picks the
-  /// mapping that fills more lanes for the workspace's shape; the others force one (tests,
-  /// benchmarks). Results agree to rounding whichever is used.
-  enum class Lanes { kAuto, kBatch, kOutputs };
+  /// How lanes of the vectorized kernels map to the batch (lti_kernels.hpp, lti_time.hpp):
+  /// sequences of one (out, in) pair, outputs of one input, or (one long sequence, batch 1) time
+  /// chunks of one sequence. kAuto picks batch or output lanes, whichever fills more of a vector,
+  /// and time lanes for one sequence of at least kTimeLanesMinSteps steps when neither fills half
+  /// of one; the others force one (tests, benchmarks). Results agree to rounding whichever is used.
+  enum class Lanes { kAuto, kBatch, kOutputs, kTime };
+  static constexpr Index kTimeLanesMinSteps = 64 * detail::TimeLanes<S>::R;
 
   struct Workspace {
     Index steps = 0, batch = 0;
     bool output_lanes = false;  // lanes = outputs of one input (else: sequences of one pair)
+    bool time_lanes = false;    // lanes = time chunks of the one sequence (lti_time.hpp)
+    detail::TimeLanes<S> chunks;  // time lanes: chunk length
     Index bp = 0;               // batch padded to whole lane groups (batch lanes)
     Index op = 0;               // outputs padded to whole lane groups (output lanes)
     MatrixX<S> w;       // input minus base: (T*bp) x I (batch lanes) or (T*B) x I (output lanes)
@@ -119,6 +125,8 @@ class Lti {
     VectorX<S> gb, ga;  // gradient lanes of one group
     MatrixX<S> dbase;   // B x I
     MatrixX<S> sum_dy;  // B x O: dL/dy summed over time (steady-state gain path)
+    VectorX<S> st;      // time lanes: chunk start states, n_a x R
+    VectorX<double> trans;  // time lanes: A^tc and its scratch, 3 n_a^2
     bool has_forward = false;
   };
 
@@ -210,9 +218,35 @@ class Lti {
     ws.batch = B;
     ws.bp = round_up(B);
     ws.op = round_up(out_);
-    // Output lanes when they fill more of each vector than batch lanes would.
+    // Output lanes when they fill more of each vector than batch lanes would; time lanes for one
+    // long sequence when neither fills half of one.
     ws.output_lanes = lanes_ == Lanes::kOutputs ||
                       (lanes_ == Lanes::kAuto && out_ * ws.bp > B * ws.op);
+    ws.time_lanes = lanes_ == Lanes::kTime ||
+                    (lanes_ == Lanes::kAuto && B == 1 && T >= kTimeLanesMinSteps && 2 * out_ <= ws.op);
+    if (ws.time_lanes) {
+      ws.output_lanes = false;
+      ws.chunks.tc = detail::TimeLanes<S>::chunk_length(T);
+      check(B == 1, "Lti: time lanes filter one sequence (batch 1), got a batch of ", B);
+      check(ws.chunks.tc >= std::max<Index>({na_, nb_ + nk_, 1}), "Lti: time lanes need at least ",
+            std::max<Index>({na_, nb_ + nk_, 1}), " steps per chunk of ", detail::TimeLanes<S>::R, " chunks, got ", T,
+            " steps");
+      const Index tp = ws.chunks.padded();
+      ws.w = MatrixX<S>::Zero(tp, in_);
+      ws.du = MatrixX<S>::Zero(tp, in_);
+      ws.base = MatrixX<S>::Zero(B, in_);
+      ws.gain = MatrixX<S>::Zero(out_, in_);
+      ws.offset = MatrixX<S>::Zero(B, out_);
+      ws.ycomp.resize(out_ * in_ * tp);
+      ws.yacc = MatrixX<S>::Zero(tp, out_);
+      ws.dyl = MatrixX<S>::Zero(tp, out_);
+      ws.z.resize(2 * tp);
+      ws.st.resize(std::max<Index>(na_, 1) * detail::TimeLanes<S>::R);
+      ws.trans.resize(3 * std::max<Index>(na_, 1) * std::max<Index>(na_, 1));
+      ws.dbase.resize(B, in_);
+      ws.sum_dy.resize(B, out_);
+      return ws;
+    }
     const Index rows = ws.output_lanes ? n : T * ws.bp;
     ws.w = MatrixX<S>::Zero(rows, in_);
     ws.du = MatrixX<S>::Zero(rows, in_);
@@ -262,6 +296,11 @@ class Lti {
           ws.gain(o, i) = sb / sa;
         }
       ws.offset.noalias() = ws.base * ws.gain.transpose();
+    }
+    if (ws.time_lanes) {
+      forward_time(c, x, y, ws);
+      ws.has_forward = true;
+      return;
     }
     // w = u - u0 in the kernels' layout (rows t * stride + b; padded lanes stay zero).
     const Index stride = ws.output_lanes ? B : ws.bp;
@@ -347,7 +386,9 @@ class Lti {
       ws.gb.setZero();
       ws.ga.setZero();
     };
-    if (!ws.output_lanes) {
+    if (ws.time_lanes) {
+      backward_time(c, ws, dy, want_p, want_x, i_lo, i_hi, dp);
+    } else if (!ws.output_lanes) {
       const S* gd = dy.data();
       const Index ld = dy.outerStride();
       for (Index o = 0; o < out_; ++o) {
@@ -422,6 +463,10 @@ class Lti {
           }
     }
     if (!want_x) return;
+    if (ws.time_lanes) {
+      input_grad_time(ws, dx, i_lo, i_hi);
+      return;
+    }
     const Index stride = ws.output_lanes ? B : ws.bp;
     if (steady) {
       // w = u - u0 at every step and u0 is the first step's input; the gain path adds g u0.
@@ -475,6 +520,73 @@ class Lti {
 
  private:
   const S* coeffs(const ParamsIn<S>& p) const { return is_fixed_ ? fixed_.data() : p.data(); }
+
+  // Time lanes (lti_time.hpp), batch 1: w, yacc, dyl, du and every pair's response in the chunk
+  // layout; the base/offset of the steady-state start as in the other mappings.
+  void forward_time(const S* c, ConstMatRef<S> x, MatRef<S> y, Workspace& ws) const {
+    const auto& tl = ws.chunks;
+    const Index T = ws.steps, tp = tl.padded();
+    tl.to_chunks(x.data(), x.outerStride(), in_, T, ws.base.data(), ws.w.data(), tp);  // B = 1: base is 1 x I
+    ws.yacc.setZero();
+    S* z0 = ws.z.data();
+    for (Index o = 0; o < out_; ++o)
+      for (Index i = 0; i < in_; ++i) {
+        const S* b = c + b_index(o, i, 0);
+        const S* a = c + a_index(o, i, 0);
+        S* yp = ws.ycomp.data() + (o * in_ + i) * tp;
+        tl.fir(b, nb_, nk_, ws.w.col(i).data(), yp);
+        if (na_ > 0) {
+          tl.template allpole<false>(na_, a, yp, z0, nullptr);
+          tl.transition(na_, a, ws.trans.data(), ws.trans.data() + na_ * na_);
+          tl.template start_states<false>(na_, ws.trans.data(), z0, ws.st.data());
+          tl.template allpole<false>(na_, a, yp, yp, ws.st.data());
+        }
+        tl.accumulate(yp, ws.yacc.col(o).data());
+      }
+    tl.from_chunks(ws.yacc.data(), tp, out_, T, ws.offset.data(), y.data(), y.outerStride());
+  }
+
+  void backward_time(const S* c, Workspace& ws, ConstMatRef<S> dy, bool want_p, bool want_x, Index i_lo, Index i_hi,
+                     ParamsOut<S> dp) const {
+    const auto& tl = ws.chunks;
+    const Index T = ws.steps, tp = tl.padded();
+    tl.to_chunks(dy.data(), dy.outerStride(), out_, T, nullptr, ws.dyl.data(), tp);
+    S* z0 = ws.z.data();
+    S* zt = ws.z.data() + tp;
+    for (Index o = 0; o < out_; ++o)
+      for (Index i = 0; i < in_; ++i) {
+        const bool x_here = want_x && i >= i_lo && i < i_hi;
+        if (!want_p && !x_here) continue;
+        const S* b = c + b_index(o, i, 0);
+        const S* a = c + a_index(o, i, 0);
+        const S* g = ws.dyl.col(o).data();
+        const S* z = g;
+        if (na_ > 0) {
+          tl.template allpole<true>(na_, a, g, z0, nullptr);
+          tl.transition(na_, a, ws.trans.data(), ws.trans.data() + na_ * na_);
+          tl.template start_states<true>(na_, ws.trans.data(), z0, ws.st.data());
+          tl.template allpole<true>(na_, a, g, zt, ws.st.data());
+          z = zt;
+        }
+        if (want_p) {
+          const S* yp = ws.ycomp.data() + (o * in_ + i) * tp;
+          for (Index k = 0; k < nb_; ++k) dp(b_index(o, i, k)) += tl.lag_dot(z, ws.w.col(i).data(), k + nk_);
+          for (Index j = 1; j <= na_; ++j) dp(a_index(o, i, j - 1)) -= tl.lag_dot(z, yp, j);
+        }
+        if (x_here) tl.adjoint_fir(b, nb_, nk_, z, ws.du.col(i).data());
+      }
+  }
+  // dL/dx from the chunk layout's dL/dw; the steady-state start adds dL/du0 to the first step.
+  void input_grad_time(Workspace& ws, MatRef<S> dx, Index i_lo, Index i_hi) const {
+    const auto& tl = ws.chunks;
+    const Index tp = tl.padded();
+    tl.from_chunks(ws.du.data() + i_lo * tp, tp, i_hi - i_lo, ws.steps, nullptr, dx.data(), dx.outerStride());
+    if (initial_ == InitialState::kSteadyState) {
+      // w = u - u0 at every step (u0 = the first step's input); the gain path adds g u0.
+      for (Index i = i_lo; i < i_hi; ++i)
+        dx(i - i_lo, 0) += ws.sum_dy.row(0).dot(ws.gain.col(i)) - ws.du.col(i).sum();
+    }
+  }
 
   // Coefficient lanes of pair (o, i) repeated over all lanes (batch lanes).
   void broadcast_lanes(const S* c, Index o, Index i, S* lb, S* la) const {
