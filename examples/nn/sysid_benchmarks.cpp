@@ -44,6 +44,7 @@ namespace fs = std::filesystem;
 namespace sysid = motiongen::examples::sysid;
 double g_lr_override = 0.0;  // --lr
 std::string g_emps_model = "paper";  // --emps-model
+std::string g_bw_model = "batched";  // --bw-model
 using S = double;  // EMPS's 24,841 steps through an integrator: double, as the issue asks
 
 MatrixX<S> row_of(const std::vector<double>& v, std::size_t n = 0) {
@@ -265,10 +266,82 @@ Result run_emps(const fs::path& dir, const examples::Options& opt, long iters) {
                   ut, yt, ts, opt, iters);
 }
 
+// dynoNet's own Bouc-Wen protocol, as its examples/BW/BW_train.py and BW_test.py run it: the
+// whole 40,960-sample training record as ONE sequence from rest, u / 50 and y / 0.0006 (its fixed
+// scalers), G1(1->8, n_b = n_a = 3, n_k = 1) -> F1(8->10->4, tanh) -> G2(4->4, 3, 3) -> F2(4->10->1,
+// tanh), plus G3(1->1, 2, 2, n_k = 1) in parallel, MSE from sample 300, Adam lr 2e-3 with no
+// clipping and no schedule, 10,000 iterations; the test multisine simulated once from rest and
+// scored from sample 300. In double here, float32 in dynoNet. Every 1,000 iterations the fits on
+// the training record and on the test multisine go to bouc_wen_dynonet_fits.csv.
+Result run_bouc_wen_dynonet(const MatrixX<S>& u_raw, const MatrixX<S>& y_raw, const MatrixX<S>& ut_raw,
+                            const MatrixX<S>& yt_raw, const examples::Options& opt, long iters) {
+  constexpr double kScaleU = 50.0, kScaleY = 0.0006;
+  constexpr Index kSkip = 300;
+  const MatrixX<S> u = u_raw / kScaleU, y = y_raw / kScaleY, ut = ut_raw / kScaleU, yt = yt_raw / kScaleY;
+  using Branch1 = Sequential<Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>, Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>>;
+  Network net(Sum(Branch1(g(1, 8, 3, 3, 1), f_nn(8, 10, 4), g(4, 4, 3, 3), f_nn(4, 10, 1)), g(1, 1, 2, 2, 1)));
+  Rng rng(opt.seed);
+  net.init(rng);
+  const Shape s{u.cols(), 1}, st{ut.cols(), 1};
+  auto ws = net.make_workspace(s);
+  auto wst = net.make_workspace(st);
+  MatrixX<S> yh(1, s.cols()), dy(1, s.cols()), yth(1, st.cols());
+  const Index lengths[1] = {s.cols()};
+  Adam<S> adam(net.param_size());
+  const double lr = g_lr_override > 0 ? g_lr_override : 2e-3;
+  const auto fit_from = [&](const MatrixX<S>& a, const MatrixX<S>& b) {
+    return fit_index<S>(a.rightCols(a.cols() - kSkip), b.rightCols(b.cols() - kSkip));
+  };
+  Result r;
+  r.name = "Bouc-Wen (dynoNet protocol)";
+  r.params = net.param_size();
+  net.forward(u, yh, ws);
+  r.fit_train_initial = fit_from(yh, y);
+  std::ofstream fits(opt.out / "bouc_wen_dynonet_fits.csv");
+  fits << "iteration,seconds,loss,fit_train_record,fit_test_multisine\n";
+  Stopwatch sw;
+  double train_seconds = 0.0;
+  const long every = std::max(1L, std::min(1000L, iters / 10));
+  for (long it = 0; it < iters; ++it) {
+    net.forward(u, yh, ws);
+    const double loss = masked_mse_loss<S>(yh, y, lengths, dy, kSkip);
+    check(std::isfinite(loss), "Bouc-Wen (dynoNet protocol): loss not finite at iteration ", it);
+    r.loss_history.push_back(loss);
+    net.zero_grad();
+    net.backward(ws, dy);
+    adam.step(net.params(), net.grads(), lr);
+    if ((it + 1) % every == 0 || it + 1 == iters) {
+      train_seconds += sw.seconds();
+      net.forward(u, yh, ws);
+      net.forward(ut, yth, wst);
+      const double ft = fit_from(yh, y), fp = fit_from(yth, yt);
+      fits << it + 1 << ',' << train_seconds << ',' << loss << ',' << ft << ',' << fp << '\n';
+      std::printf("  %s  fit train record %.1f %%, test multisine %.1f %%\n",
+                  progress_line(it + 1, iters, loss, std::nan(""), train_seconds).c_str(), ft, fp);
+      sw = Stopwatch();
+    }
+  }
+  r.iterations = iters;
+  r.train_seconds = train_seconds;
+  net.forward(u, yh, ws);
+  r.fit_train = fit_from(yh, y);
+  net.forward(ut, yth, wst);
+  r.fit_test = fit_from(yth, yt);
+  r.rmse_test = kScaleY * rmse<S>(yth.rightCols(yth.cols() - kSkip), yt.rightCols(yt.cols() - kSkip));
+  r.rmse_unit = "m (test multisine, from sample 300)";
+  r.published = "93.2 % (dynoNet; test multisine)";
+  r.published_rmse = "4.52e-5 m (dynoNet)";
+  r.stable = all_stable(net);
+  write_series(opt.out / "bouc_wen_test.csv", yt_raw, MatrixX<S>(yth * kScaleY), 1.0 / 750.0);
+  return r;
+}
+
 Result run_bouc_wen(const fs::path& dir, const examples::Options& opt, long iters) {
   const auto tr = sysid::read_csv(dir / "bw_train_multisine.csv"), te = sysid::read_csv(dir / "bw_test_multisine.csv");
   const MatrixX<S> u = row_of(sysid::column(tr, "u", dir)), y = row_of(sysid::column(tr, "y", dir));
   const MatrixX<S> ut = row_of(sysid::column(te, "u", dir)), yt = row_of(sysid::column(te, "y", dir));
+  if (g_bw_model == "dynonet") return run_bouc_wen_dynonet(u, y, ut, yt, opt, iters);
+  check(g_bw_model == "batched", "--bw-model must be 'batched' or 'dynonet', got '", g_bw_model, "'");
   const Index P = 8192, B = u.cols() / P;
   using Branch1 = Sequential<Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>, Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>>;
   Network net(Sequential(Standardize<S>(1),
@@ -348,9 +421,14 @@ int main(int argc, char** argv) {
        {"emps-model", "EMPS architecture: paper (G-F-integrator), repo (G-F-G-integrator), or dynonet (the repo's "
                       "model with dynoNet's whole protocol: raw data, 10 * MSE, lr 1e-4, no clipping; use --iters 50000)",
         "paper"},
+       {"bw-model", "Bouc-Wen protocol: batched (5 periods as a batch of 5, standardized, lr 5e-3, clipping and a "
+                    "schedule) or dynonet (dynoNet's BW_train.py: one 40,960-sample sequence, its scalers and model, "
+                    "lr 2e-3; use --iters 10000)",
+        "batched"},
        {"lti-init", "range of the uniform initialization of LTI coefficients", "0.01"}});
   g_lti_init = std::stod(opt.extra["lti-init"]);
   g_emps_model = opt.extra["emps-model"];
+  g_bw_model = opt.extra["bw-model"];
   const std::string which = "," + opt.extra["datasets"] + ",";
   auto wanted = [&](const char* name) { return which.find(std::string(",") + name + ",") != std::string::npos; };
   g_lr_override = opt.extra["lr"].empty() ? 0.0 : std::stod(opt.extra["lr"]);
