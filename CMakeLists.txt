@@ -11,6 +11,7 @@ else()
 endif()
 
 option(MOTIONGEN_BUILD_TESTS "Build the GoogleTest suites" ${MOTIONGEN_TOP_LEVEL})
+option(MOTIONGEN_BUILD_SLOW_TESTS "Also build the slow_*.cpp suites (label slow; the sanitizer build, which never runs them, turns this off)" ON)
 option(MOTIONGEN_BUILD_EXAMPLES "Build the example binaries" ${MOTIONGEN_TOP_LEVEL})
 option(MOTIONGEN_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${MOTIONGEN_TOP_LEVEL})
 option(MOTIONGEN_NATIVE "Add -march=native to project targets (never to the exported interface)" ON)

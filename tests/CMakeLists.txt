@@ -3,7 +3,8 @@
 # builds two executables from the folder's files:
 #   test_<module>       every test_*.cpp, ctest label `unit`
 #   test_<module>_slow  every slow_*.cpp (training, convergence: seconds to minutes), label `slow`
-# Tests are discovered as "<module>.<Suite>.<Test>". The sanitizer build runs `-L unit` only.
+# Tests are discovered as "<module>.<Suite>.<Test>". The sanitizer build runs `-L unit` only, and
+# builds no slow suite (MOTIONGEN_BUILD_SLOW_TESTS=OFF).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -44,7 +45,7 @@ function(motiongen_add_test_module MODULE)
   if(_unit)
     _motiongen_test_executable(test_${MODULE} ${MODULE} unit ${_unit})
   endif()
-  if(_slow)
+  if(_slow AND MOTIONGEN_BUILD_SLOW_TESTS)
     _motiongen_test_executable(test_${MODULE}_slow ${MODULE} slow ${_slow})
   endif()
 endfunction()
