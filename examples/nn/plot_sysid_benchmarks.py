@@ -6,8 +6,10 @@ usage: plot_sysid_benchmarks.py OUT_DIR
 <dataset>_test.png: the measured test record and the trained model's simulation (top) and the
 simulation error (bottom), from <dataset>_test.csv (k,t_s,y,y_hat) and summary.json (fit, RMSE).
 training_loss.png: one panel per dataset, the normalized training MSE per Adam iteration, from
-<Name>_loss.csv (iteration,loss). Only the datasets that ran are drawn. Run by the example when
-matplotlib is installed.
+<Name>_loss.csv (iteration,loss). Only the datasets that ran are drawn. dynonet_protocol_fits.png
+(with --emps-model dynonet or --bw-model dynonet): the fit on the training record and on the test
+record every 1,000 iterations beside dynoNet's published figure, from <dataset>_dynonet_fits.csv.
+Run by the example when matplotlib is installed.
 """
 import csv
 import json
@@ -29,6 +31,7 @@ DATASETS = {
     "EMPS": ("emps_test", "motor position", 1e3, "mm", None),
     "EMPS (dynoNet protocol)": ("emps_test", "motor position (pulses record)", 1e3, "mm", None),
     "Bouc-Wen": ("bouc_wen_test", "displacement", 1e3, "mm", (5.0, 5.4)),
+    "Bouc-Wen (dynoNet protocol)": ("bouc_wen_test", "displacement", 1e3, "mm", (5.0, 5.4)),
     "Cascaded tanks": ("cascaded_tanks_test", "lower tank level (sensor)", 1.0, "V", None),
 }
 
@@ -110,6 +113,37 @@ def training_loss(out, datasets):
     plt.close(fig)
 
 
+# <dataset>_dynonet_fits.csv -> panel title, its test-record column and label, dynoNet's published fit
+# and the record it is on.
+PROTOCOLS = {
+    "emps_dynonet_fits.csv": ("EMPS, dynoNet's protocol", "fit_pulses_record", "pulses record (test)",
+                              96.8, "dynoNet published 96.8 % (on the training record)"),
+    "bouc_wen_dynonet_fits.csv": ("Bouc-Wen, dynoNet's protocol", "fit_test_multisine", "test multisine",
+                                  93.2, "dynoNet published 93.2 % (test multisine)"),
+}
+
+
+def protocol_fits(out):
+    present = [(f, v) for f, v in PROTOCOLS.items() if (out / f).exists()]
+    if not present:
+        return
+    fig, axes = plt.subplots(1, len(present), figsize=(5.6 * len(present), 4.0), squeeze=False)
+    for ax, (f, (title, test_col, test_label, published, published_label)) in zip(axes[0], present):
+        c = read_columns(out / f)
+        ax.plot(c["iteration"], c["fit_train_record"], color="#3b6fb6", marker="o", markersize=3, linewidth=1.2,
+                label="training record")
+        ax.plot(c["iteration"], c[test_col], color="#d9822b", marker="s", markersize=3, linewidth=1.2, label=test_label)
+        ax.axhline(published, color="#333333", linestyle="--", linewidth=0.9, label=published_label)
+        ax.set_title(title, fontsize=11)
+        ax.set_xlabel("Adam iteration")
+        ax.set_ylabel("fit (%)")
+        ax.grid(True, color="0.9", linewidth=0.5)
+        ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "dynonet_protocol_fits.png", dpi=DPI)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         raise SystemExit(__doc__)
@@ -121,6 +155,7 @@ def main():
     for d in datasets:
         test_record(out, d)
     training_loss(out, datasets)
+    protocol_fits(out)
 
 
 if __name__ == "__main__":
