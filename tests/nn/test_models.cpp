@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
+#include "motiongen/nn/feedback.hpp"
 #include "motiongen/nn/models.hpp"
 #include "motiongen/nn/network.hpp"
 #include "nn_test_util.hpp"
@@ -125,6 +126,66 @@ TEST(Models, FinDwhAndRnnAllocateNothing) {
   rnn.forward(x, y, wsr);
   rnn.backward(wsr, dy, dx);
   EXPECT_EQ(guard.count(), 0u);
+}
+
+
+// One workspace, made for the largest shape, serves smaller batches (the last partial batch) and
+// fewer steps (inference on one trajectory) in place: Network::reshape reports true, allocates
+// nothing, and forward + backward then give what a fresh workspace gives. Larger shapes are
+// remade (false). Models: FIN-DWH (LTI batch and output lanes, Frozen, Concat), the RNN
+// (Recurrent), a Sum with time lanes on a long record, and a feedback loop.
+template <class Net>
+void expect_reshape_matches_fresh(const Net& net, Shape big, const std::vector<Shape>& smaller, const char* what) {
+  auto ws = net.make_workspace(big);
+  const Index in = net.input_size(), out = net.output_size();
+  for (const Shape& s : smaller) {
+    const MatrixX<double> x = random_input(in, s.cols(), 5), dy = random_input(out, s.cols(), 6);
+    MatrixX<double> y(out, s.cols()), dx(in, s.cols()), y_ref(out, s.cols()), dx_ref(in, s.cols());
+    VectorX<double> g = VectorX<double>::Zero(net.param_size()), g_ref = g;
+    bool in_place = false;
+    {
+      motiongen::test::AllocationCounter guard;
+      in_place = net.reshape(ws, s);
+      net.layer().forward(net.params(), x, y, ws);
+      net.layer().backward(net.params(), ws, dy, dx, 0, g);
+      EXPECT_EQ(guard.count(), 0u) << what << " T=" << s.steps << " B=" << s.batch;
+    }
+    EXPECT_TRUE(in_place) << what << " T=" << s.steps << " B=" << s.batch;
+    auto fresh = net.make_workspace(s);
+    net.layer().forward(net.params(), x, y_ref, fresh);
+    net.layer().backward(net.params(), fresh, dy, dx_ref, 0, g_ref);
+    EXPECT_LT((y - y_ref).norm(), 1e-12 * (1 + y_ref.norm())) << what << " T=" << s.steps << " B=" << s.batch;
+    EXPECT_LT((dx - dx_ref).norm(), 1e-12 * (1 + dx_ref.norm())) << what;
+    EXPECT_LT((g - g_ref).norm(), 1e-12 * (1 + g_ref.norm())) << what;
+  }
+  // A larger shape does not fit: the workspace is remade, and works.
+  const Shape larger{big.steps, big.batch + 1};
+  EXPECT_FALSE(net.reshape(ws, larger)) << what;
+  MatrixX<double> y(out, larger.cols());
+  net.layer().forward(net.params(), random_input(in, larger.cols(), 7), y, ws);
+  EXPECT_TRUE(y.allFinite());
+}
+
+TEST(Models, WorkspacesReshapeInPlaceToSmallerShapes) {
+  Rng rng(3);
+  Network fin_dwh(make_fin_dwh<double>(42, 7, true, InitialState::kSteadyState));
+  fin_dwh.init(rng);
+  expect_reshape_matches_fresh(fin_dwh, Shape{30, 20}, {Shape{30, 7}, Shape{30, 20}, Shape{12, 1}, Shape{30, 9}},
+                               "FIN-DWH");
+  static_assert(Reshapable<decltype(make_fin_dwh<double>())>);
+  Network rnn(make_rnn<double>());
+  rnn.init(rng);
+  expect_reshape_matches_fresh(rnn, Shape{15, 6}, {Shape{15, 3}, Shape{9, 1}}, "RNN");
+  using F = Sequential<Linear<double>, Tanh<double>, Linear<double>>;
+  Network sum(Sum(Sequential(Lti<double>(1, 4, 3, 3, 1), F(Linear<double>(4, 6), Tanh<double>(6), Linear<double>(6, 2)),
+                             Lti<double>(2, 1, 2, 2)),
+                  Lti<double>(1, 1, 2, 2, 1)));
+  sum.init(rng);
+  EXPECT_TRUE(std::get<0>(std::get<0>(sum.make_workspace(Shape{6000, 1}).layers).layers).time_lanes);
+  expect_reshape_matches_fresh(sum, Shape{6000, 1}, {Shape{5000, 1}, Shape{2500, 1}}, "Sum with time lanes");
+  Network loop(Feedback(Lti<double>(1, 1, 2, 2, 1), F(Linear<double>(1, 5), Tanh<double>(5), Linear<double>(5, 1))));
+  loop.init(rng);
+  expect_reshape_matches_fresh(loop, Shape{40, 5}, {Shape{40, 2}, Shape{25, 5}}, "Feedback");
 }
 
 }  // namespace

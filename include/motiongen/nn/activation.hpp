@@ -94,7 +94,8 @@ class Elementwise {
   using Scalar = S;
 
   struct Workspace {
-    MatrixX<S> deriv;  // f'(x), filled by forward
+    MatrixX<S> deriv;  // f'(x), filled by forward; its first `cols` columns are in use
+    Index cols = 0;
   };
 
   explicit Elementwise(Index n, Fn fn = {}) : n_(n), fn_(fn) {
@@ -104,7 +105,11 @@ class Elementwise {
   [[nodiscard]] Index input_size() const { return n_; }
   [[nodiscard]] Index output_size() const { return n_; }
   [[nodiscard]] Index param_size() const { return 0; }
-  [[nodiscard]] Workspace make_workspace(Shape shape) const { return Workspace{MatrixX<S>(n_, shape.cols())}; }
+  [[nodiscard]] Workspace make_workspace(Shape shape) const {
+    return Workspace{MatrixX<S>(n_, shape.cols()), shape.cols()};
+  }
+  [[nodiscard]] bool fits(const Workspace& ws, Shape s) const { return s.cols() <= ws.deriv.cols(); }
+  void reshape(Workspace& ws, Shape s) const { ws.cols = s.cols(); }
   // Constants of the function (ELU's alpha, the affine map) are structure: they go into save
   // files' model description so a file made for other constants is refused.
   [[nodiscard]] std::string describe() const {
@@ -119,7 +124,7 @@ class Elementwise {
   void trainable(ParamsOut<S>) const {}
 
   void forward(ParamsIn<S> p, ConstMatRef<S> x, MatRef<S> y, Workspace& ws) const {
-    detail::check_forward<S>(Fn::kName, n_, n_, 0, ws.deriv.cols(), p, x, y);
+    detail::check_forward<S>(Fn::kName, n_, n_, 0, ws.cols, p, x, y);
     if constexpr (requires { fn_.block(x.col(0).array(), y.col(0).array(), ws.deriv.col(0).array()); }) {
       using A = Eigen::Array<S, Eigen::Dynamic, 1>;
       if (x.data() != y.data()) {
@@ -149,9 +154,9 @@ class Elementwise {
 
   void backward(ParamsIn<S> p, Workspace& ws, ConstMatRef<S> dy, MatRef<S> dx, Index dx_row,
                 ParamsOut<S> dp) const {
-    detail::check_backward<S>(Fn::kName, n_, n_, 0, ws.deriv.cols(), p, dy, dx, dx_row, dp);
+    detail::check_backward<S>(Fn::kName, n_, n_, 0, ws.cols, p, dy, dx, dx_row, dp);
     if (dx.size() != 0)
-      dx.array() = dy.middleRows(dx_row, dx.rows()).array() * ws.deriv.middleRows(dx_row, dx.rows()).array();
+      dx.array() = dy.middleRows(dx_row, dx.rows()).array() * ws.deriv.block(dx_row, 0, dx.rows(), ws.cols).array();
   }
 
  private:

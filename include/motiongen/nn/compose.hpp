@@ -75,6 +75,8 @@ class Identity {
   [[nodiscard]] Index output_size() const { return n_; }
   [[nodiscard]] Index param_size() const { return 0; }
   [[nodiscard]] Workspace make_workspace(Shape s) const { return {s.cols()}; }
+  [[nodiscard]] bool fits(const Workspace&, Shape) const { return true; }
+  void reshape(Workspace& ws, Shape s) const { ws.cols = s.cols(); }
   [[nodiscard]] std::string describe() const { return motiongen::detail::concat("Identity(", n_, ")"); }
   void init(ParamsOut<S>, Rng&) const {}
   void trainable(ParamsOut<S>) const {}
@@ -139,6 +141,24 @@ class Sequential {
   /// Offset of layer I's slice inside this Sequential's slice.
   template <std::size_t I> [[nodiscard]] Index offset() const { return offsets_[I]; }
 
+  [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
+    bool ok = true;
+    if constexpr (kN > 1) ok = s.cols() <= ws.acts[0].cols();
+    each([&]<std::size_t I>() {
+      using Li = std::tuple_element_t<I, std::tuple<Ls...>>;
+      if constexpr (Reshapable<Li>) ok = ok && std::get<I>(layers_).fits(std::get<I>(ws.layers), s);
+      else ok = false;
+    });
+    return ok;
+  }
+  void reshape(Workspace& ws, Shape s) const {
+    each([&]<std::size_t I>() {
+      using Li = std::tuple_element_t<I, std::tuple<Ls...>>;
+      if constexpr (Reshapable<Li>) std::get<I>(layers_).reshape(std::get<I>(ws.layers), s);
+    });
+    ws.cols = s.cols();
+  }
+
   [[nodiscard]] Workspace make_workspace(Shape shape) const {
     Workspace ws{std::apply([&](const auto&... l) { return std::make_tuple(l.make_workspace(shape)...); }, layers_),
                  {}, {}, shape.cols()};
@@ -168,9 +188,9 @@ class Sequential {
       const auto& l = std::get<I>(layers_);
       auto& lws = std::get<I>(ws.layers);
       if constexpr (kN == 1) l.forward(cslice<I>(p), x, y, lws);
-      else if constexpr (I == 0) l.forward(cslice<I>(p), x, ws.acts[0], lws);
-      else if constexpr (I + 1 == kN) l.forward(cslice<I>(p), ws.acts[I - 1], y, lws);
-      else l.forward(cslice<I>(p), ws.acts[I - 1], ws.acts[I], lws);
+      else if constexpr (I == 0) l.forward(cslice<I>(p), x, act<0>(ws), lws);
+      else if constexpr (I + 1 == kN) l.forward(cslice<I>(p), act<I - 1>(ws), y, lws);
+      else l.forward(cslice<I>(p), act<I - 1>(ws), act<I>(ws), lws);
     });
   }
 
@@ -183,9 +203,9 @@ class Sequential {
       auto& lws = std::get<I>(ws.layers);
       auto g = dp.size() == 0 ? ParamsOut<S>(no_param_grad<S>()) : slice<I>(dp);
       if constexpr (kN == 1) l.backward(cslice<I>(p), lws, dy, dx, dx_row, g);
-      else if constexpr (I + 1 == kN) l.backward(cslice<I>(p), lws, dy, ws.grads[I - 1], 0, g);
-      else if constexpr (I == 0) l.backward(cslice<I>(p), lws, ws.grads[0], dx, dx_row, g);
-      else l.backward(cslice<I>(p), lws, ws.grads[I], ws.grads[I - 1], 0, g);
+      else if constexpr (I + 1 == kN) l.backward(cslice<I>(p), lws, dy, grad<I - 1>(ws), 0, g);
+      else if constexpr (I == 0) l.backward(cslice<I>(p), lws, grad<0>(ws), dx, dx_row, g);
+      else l.backward(cslice<I>(p), lws, grad<I>(ws), grad<I - 1>(ws), 0, g);
     });
   }
 
@@ -199,6 +219,9 @@ class Sequential {
   template <class F> static void each_reverse(F&& f) { detail::for_each_index_reverse<kN>(f); }
   template <std::size_t I> auto slice(ParamsOut<S> p) const { return ParamsOut<S>(p.segment(offsets_[I], offsets_[I + 1] - offsets_[I])); }
   template <std::size_t I> auto cslice(const ParamsIn<S>& p) const { return ParamsIn<S>(p.segment(offsets_[I], offsets_[I + 1] - offsets_[I])); }
+  // Layer I's output and its gradient for the workspace's current shape (the buffers may be wider).
+  template <std::size_t I> static MatRef<S> act(Workspace& ws) { return ws.acts[I].leftCols(ws.cols); }
+  template <std::size_t I> static MatRef<S> grad(Workspace& ws) { return ws.grads[I].leftCols(ws.cols); }
 
   std::tuple<Ls...> layers_;
   std::array<Index, kN + 1> offsets_{};
@@ -248,6 +271,23 @@ class Parallel {
   template <std::size_t I> [[nodiscard]] auto& branch() { return std::get<I>(layers_); }
   template <std::size_t I> [[nodiscard]] Index offset() const { return offsets_[I]; }
 
+  [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
+    bool ok = kN == 1 || s.cols() <= ws.dx_tmp.cols();
+    each([&]<std::size_t I>() {
+      using Li = std::tuple_element_t<I, std::tuple<Ls...>>;
+      if constexpr (Reshapable<Li>) ok = ok && std::get<I>(layers_).fits(std::get<I>(ws.layers), s);
+      else ok = false;
+    });
+    return ok;
+  }
+  void reshape(Workspace& ws, Shape s) const {
+    each([&]<std::size_t I>() {
+      using Li = std::tuple_element_t<I, std::tuple<Ls...>>;
+      if constexpr (Reshapable<Li>) std::get<I>(layers_).reshape(std::get<I>(ws.layers), s);
+    });
+    ws.cols = s.cols();
+  }
+
   [[nodiscard]] Workspace make_workspace(Shape shape) const {
     Workspace ws{std::apply([&](const auto&... l) { return std::make_tuple(l.make_workspace(shape)...); }, layers_),
                  MatrixX<S>(input_size(), kN > 1 ? shape.cols() : 0),
@@ -276,8 +316,9 @@ class Parallel {
         if constexpr (I == 0) {
           l.forward(pi, x, y, std::get<I>(ws.layers));
         } else {
-          l.forward(pi, x, ws.y_tmp, std::get<I>(ws.layers));
-          y += ws.y_tmp;
+          auto yt = ws.y_tmp.leftCols(ws.cols);
+          l.forward(pi, x, yt, std::get<I>(ws.layers));
+          y += yt;
         }
       } else {
         l.forward(pi, x, y.middleRows(out_offsets_[I], l.output_size()), std::get<I>(ws.layers));
@@ -302,7 +343,7 @@ class Parallel {
       if (dx.size() == 0 || I == 0) {
         l.backward(pi, std::get<I>(ws.layers), dyi, dx, dx_row, g);
       } else {
-        auto tmp = ws.dx_tmp.topRows(dx.rows());
+        auto tmp = ws.dx_tmp.topLeftCorner(dx.rows(), ws.cols);
         l.backward(pi, std::get<I>(ws.layers), dyi, tmp, dx_row, g);
         dx += tmp;
       }
@@ -360,6 +401,13 @@ class Frozen {
   [[nodiscard]] Index output_size() const { return inner_.output_size(); }
   [[nodiscard]] Index param_size() const { return inner_.param_size(); }
   [[nodiscard]] Workspace make_workspace(Shape s) const { return inner_.make_workspace(s); }
+  [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
+    if constexpr (Reshapable<L>) return inner_.fits(ws, s);
+    else return false;
+  }
+  void reshape(Workspace& ws, Shape s) const {
+    if constexpr (Reshapable<L>) inner_.reshape(ws, s);
+  }
   // Frozen or not is training state, not structure: a save file fits either variant.
   [[nodiscard]] std::string describe() const { return inner_.describe(); }
   void init(ParamsOut<S> p, Rng& rng) const { inner_.init(p, rng); }

@@ -80,6 +80,25 @@ class Feedback {
     for (Index t = 0; t < s.steps; ++t) ws.fws.push_back(f_.make_workspace(Shape{1, s.batch}));
     return ws;
   }
+  // In place for at most the steps and batch the workspace was made for (each step's F too).
+  [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
+    if constexpr (!Reshapable<F>) {
+      return false;
+    } else {
+      if (s.steps > static_cast<Index>(ws.fws.size()) || s.batch > ws.gy.cols()) return false;
+      for (Index t = 0; t < s.steps; ++t)
+        if (!f_.fits(ws.fws[static_cast<std::size_t>(t)], Shape{1, s.batch})) return false;
+      return true;
+    }
+  }
+  void reshape(Workspace& ws, Shape s) const {
+    if constexpr (Reshapable<F>) {
+      ws.steps = s.steps;
+      ws.batch = s.batch;
+      ws.has_forward = false;
+      for (Index t = 0; t < s.steps; ++t) f_.reshape(ws.fws[static_cast<std::size_t>(t)], Shape{1, s.batch});
+    }
+  }
 
   void init(ParamsOut<S> p, Rng& rng) const {
     check_size(p.size(), param_size(), "Feedback::init parameter slice");
@@ -121,7 +140,7 @@ class Feedback {
       f_.forward(pf, yt, ft, ws.fws[static_cast<std::size_t>(t)]);
       ws.e.middleCols(t * B, B) = u.middleCols(t * B, B) - ft;
     }
-    y = ws.y;
+    y = ws.y.leftCols(T * B);
     ws.has_forward = true;
   }
 
@@ -145,15 +164,17 @@ class Feedback {
             get.row(i) += bk * ws.z.row(o * I + i).segment((t + k + nk) * B, B);
           }
       // Through F: e = u - F(y), so dL/dF = -dL/de.
-      ws.mge = -get;
+      auto mge = ws.mge.leftCols(B);
+      auto gy = ws.gy.leftCols(B);
+      mge = -get;
       auto& fw = ws.fws[static_cast<std::size_t>(t)];
-      f_.backward(pf, fw, ws.mge, ws.gy, 0, dpf);
-      ws.gy += dy.middleCols(t * B, B);
+      f_.backward(pf, fw, mge, gy, 0, dpf);
+      gy += dy.middleCols(t * B, B);
       for (Index o = 0; o < O; ++o)
         for (Index i = 0; i < I; ++i) {
           const Index pr = o * I + i;
           for (Index b = 0; b < B; ++b) {
-            S v = ws.gy(o, b);
+            S v = gy(o, b);
             for (Index j = 1; j <= na && t + j < T; ++j) v -= c[g_.a_index(o, i, j - 1)] * ws.z(pr, (t + j) * B + b);
             ws.z(pr, t * B + b) = v;
           }
@@ -175,7 +196,7 @@ class Feedback {
                 ws.z.row(pr).segment(j * B, (T - j) * B).dot(ws.ypair.row(pr).segment(0, (T - j) * B));
         }
     }
-    if (dx.size() != 0) dx = ws.ge.middleRows(dx_row, dx.rows());
+    if (dx.size() != 0) dx = ws.ge.block(dx_row, 0, dx.rows(), T * B);
   }
 
  private:

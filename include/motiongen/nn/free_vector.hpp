@@ -28,6 +28,8 @@ class FreeVector {
   [[nodiscard]] Index output_size() const { return n_; }
   [[nodiscard]] Index param_size() const { return n_; }
   [[nodiscard]] Workspace make_workspace(Shape s) const { return {s.cols()}; }
+  [[nodiscard]] bool fits(const Workspace&, Shape) const { return true; }
+  void reshape(Workspace& ws, Shape s) const { ws.cols = s.cols(); }
   [[nodiscard]] std::string describe() const { return motiongen::detail::concat("FreeVector(", in_, ",", n_, ")"); }
 
   void init(ParamsOut<S> p, Rng&) const {

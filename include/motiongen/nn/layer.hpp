@@ -20,6 +20,7 @@
 
 #include <concepts>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -80,6 +81,35 @@ concept Layer = requires(const L& layer, typename L::Workspace& ws, Shape shape,
   layer.trainable(out);                           // writes 1 (trainable) or 0 (frozen) per parameter
   { layer.describe() } -> std::convertible_to<std::string>;  // type and shapes, for save files
 };
+
+/// Optional: a layer whose workspace can take another shape in place. fits(ws, s) says whether
+/// ws's buffers hold shape s (a smaller batch, fewer steps; every layer of a composite);
+/// reshape(ws, s), called only when it fits, switches ws to s without allocating. A reshaped
+/// workspace computes what a fresh one would, to rounding; an LTI block keeps the lane mapping
+/// it was made with (make a fresh workspace for the mapping kAuto would pick for s).
+template <class L>
+concept Reshapable = Layer<L> && requires(const L& layer, typename L::Workspace& ws, const typename L::Workspace& cws,
+                                          Shape shape) {
+  { layer.fits(cws, shape) } -> std::same_as<bool>;
+  layer.reshape(ws, shape);
+};
+
+/// ws for shape s: in place when the layer can reshape and ws's buffers fit s (returns true, no
+/// allocation), else a fresh workspace (returns false).
+template <Layer L>
+bool reshape_workspace(const L& layer, typename L::Workspace& ws, Shape s) {
+  if constexpr (Reshapable<L>) {
+    if (layer.fits(ws, s)) {
+      layer.reshape(ws, s);
+      return true;
+    }
+  }
+  // Workspaces hold views (Eigen maps) and are move-constructible but not assignable: rebuild in place.
+  auto fresh = layer.make_workspace(s);
+  std::destroy_at(&ws);
+  std::construct_at(&ws, std::move(fresh));
+  return false;
+}
 
 namespace detail {
 

@@ -32,6 +32,7 @@ class Linear {
     ConstMatView<S> x{nullptr, 0, 0, Eigen::OuterStride<>(1)};  // forward's input, read by backward
     // Packing buffers of the three products (gemm.hpp): y = W x, dW += dy xᵀ, dx = Wᵀ dy.
     GemmBuffers<S> y_wx, dw_dyx, dx_wdy;
+    Index capacity = 0;  // columns the buffers were sized for (Eigen's blocking serves any smaller product)
   };
 
   /// `scale` and `bias` are the kNormal / kConstant values (unused by the other initializations).
@@ -57,7 +58,12 @@ class Linear {
   [[nodiscard]] Workspace make_workspace(Shape shape) const {
     const Index n = shape.cols();
     return Workspace{n, {nullptr, 0, 0, Eigen::OuterStride<>(1)}, GemmBuffers<S>(out_, n, in_),
-                     GemmBuffers<S>(out_, in_, n), GemmBuffers<S>(in_, n, out_)};
+                     GemmBuffers<S>(out_, in_, n), GemmBuffers<S>(in_, n, out_), n};
+  }
+  [[nodiscard]] bool fits(const Workspace& ws, Shape s) const { return s.cols() <= ws.capacity; }
+  void reshape(Workspace& ws, Shape s) const {
+    ws.cols = s.cols();
+    new (&ws.x) ConstMatView<S>(nullptr, 0, 0, Eigen::OuterStride<>(1));  // no forward for this shape yet
   }
   [[nodiscard]] std::string describe() const { return motiongen::detail::concat("Linear(", in_, ",", out_, ")"); }
 

@@ -272,6 +272,41 @@ class Lti {
     return ws;
   }
 
+  /// Whether ws's buffers hold shape s in the lane mapping ws was made with (which a reshaped
+  /// workspace keeps; time lanes need batch 1 and enough steps per chunk).
+  [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
+    constexpr Index L = detail::kLanes<S>;
+    const Index T = s.steps, B = s.batch;
+    if (B > ws.base.rows()) return false;
+    const Index zpad = detail::lti_z_padding(nb_, na_, nk_);
+    if (ws.time_lanes) {
+      const Index tc = detail::TimeLanes<S>::chunk_length(T), tp = tc * detail::TimeLanes<S>::R;
+      return B == 1 && tc >= std::max<Index>({na_, nb_ + nk_, 1}) && tp <= ws.w.rows() &&
+             out_ * in_ * tp <= ws.ycomp.size() && 2 * tp <= ws.z.size();
+    }
+    if (ws.output_lanes)
+      return T * B <= ws.w.rows() && T * B <= ws.yacc.cols() && in_ * ws.op * B * T <= ws.ycomp.size() &&
+             (T + zpad) * L <= ws.z.size();
+    const Index bp = (B + L - 1) / L * L;
+    return T * bp <= ws.w.rows() && T * bp <= ws.yacc.rows() && out_ * in_ * bp * T <= ws.ycomp.size() &&
+           (T + zpad) * L <= ws.z.size();
+  }
+  /// Switches ws to shape s in place (fits(ws, s) must hold); no allocation.
+  void reshape(Workspace& ws, Shape s) const {
+    constexpr Index L = detail::kLanes<S>;
+    check(fits(ws, s), "Lti::reshape: the workspace's buffers do not hold ", s.steps, " steps x ", s.batch,
+          " sequences");
+    if (s.steps == ws.steps && s.batch == ws.batch) return;  // already this shape
+    ws.steps = s.steps;
+    ws.batch = s.batch;
+    if (ws.time_lanes) ws.chunks.tc = detail::TimeLanes<S>::chunk_length(s.steps);
+    else if (!ws.output_lanes) ws.bp = (s.batch + L - 1) / L * L;
+    // Padded lanes must read zero in the new layout (their gradient terms are summed over lanes).
+    ws.w.setZero();
+    ws.dyl.setZero();
+    ws.has_forward = false;
+  }
+
   void init(ParamsOut<S> p, Rng& rng) const {
     check_size(p.size(), param_size(), "Lti::init parameter slice");
     for (Index k = 0; k < p.size(); ++k) p(k) = S(rng.uniform(-init_range_, init_range_));
@@ -285,7 +320,7 @@ class Lti {
     const S* c = coeffs(p);
     const bool steady = initial_ == InitialState::kSteadyState;
     if (steady) {
-      ws.base = x.leftCols(B).transpose();
+      ws.base.topRows(B) = x.leftCols(B).transpose();
       for (Index o = 0; o < out_; ++o)
         for (Index i = 0; i < in_; ++i) {
           S sb = 0, sa = 1;
@@ -295,7 +330,7 @@ class Lti {
                 "): 1 + sum(a) = ", static_cast<double>(sa), " (a pole at 1, e.g. an integrator, has no steady state)");
           ws.gain(o, i) = sb / sa;
         }
-      ws.offset.noalias() = ws.base * ws.gain.transpose();
+      ws.offset.topRows(B).noalias() = ws.base.topRows(B) * ws.gain.transpose();
     }
     if (ws.time_lanes) {
       forward_time(c, x, y, ws);
@@ -420,7 +455,7 @@ class Lti {
           }
         }
     } else {
-      ws.dyl.topRows(out_) = dy;
+      ws.dyl.topLeftCorner(out_, n) = dy;
       const auto k = detail::LtiKernels<S, true>::pick(nb_, na_);
       const Index G = ws.op / L;
       for (Index i = 0; i < in_; ++i) {
@@ -449,13 +484,14 @@ class Lti {
       }
     }
     if (steady) {
-      ws.sum_dy.setZero();
-      for (Index t = 0; t < T; ++t) ws.sum_dy += dy.middleCols(t * B, B).transpose();
+      auto sum_dy = ws.sum_dy.topRows(B);
+      sum_dy.setZero();
+      for (Index t = 0; t < T; ++t) sum_dy += dy.middleCols(t * B, B).transpose();
       if (want_p)
         for (Index o = 0; o < out_; ++o)
           for (Index i = 0; i < in_; ++i) {
             // y += g * u0 at every step: dL/dg = sum_b sum_dy(b, o) u0(b), g = sum(b) / (1 + sum(a)).
-            const S dg = ws.sum_dy.col(o).dot(ws.base.col(i));
+            const S dg = ws.sum_dy.col(o).head(B).dot(ws.base.col(i).head(B));
             S sa = 1;
             for (Index j = 0; j < na_; ++j) sa += c[a_index(o, i, j)];
             for (Index kk = 0; kk < nb_; ++kk) dp(b_index(o, i, kk)) += dg / sa;
@@ -470,9 +506,9 @@ class Lti {
     const Index stride = ws.output_lanes ? B : ws.bp;
     if (steady) {
       // w = u - u0 at every step and u0 is the first step's input; the gain path adds g u0.
-      ws.dbase.noalias() = ws.sum_dy * ws.gain;
+      ws.dbase.topRows(B).noalias() = ws.sum_dy.topRows(B) * ws.gain;
       for (Index i = i_lo; i < i_hi; ++i)
-        for (Index t = 0; t < T; ++t) ws.dbase.col(i) -= ws.du.col(i).segment(t * stride, B);
+        for (Index t = 0; t < T; ++t) ws.dbase.col(i).head(B) -= ws.du.col(i).segment(t * stride, B);
     }
     S* xd = dx.data();
     const Index ld = dx.outerStride();
@@ -526,7 +562,7 @@ class Lti {
   void forward_time(const S* c, ConstMatRef<S> x, MatRef<S> y, Workspace& ws) const {
     const auto& tl = ws.chunks;
     const Index T = ws.steps, tp = tl.padded();
-    tl.to_chunks(x.data(), x.outerStride(), in_, T, ws.base.data(), ws.w.data(), tp);  // B = 1: base is 1 x I
+    tl.to_chunks(x.data(), x.outerStride(), in_, T, ws.base.data(), ws.w.data(), ws.w.rows());  // base: 1 x I
     ws.yacc.setZero();
     S* z0 = ws.z.data();
     for (Index o = 0; o < out_; ++o)
@@ -543,14 +579,14 @@ class Lti {
         }
         tl.accumulate(yp, ws.yacc.col(o).data());
       }
-    tl.from_chunks(ws.yacc.data(), tp, out_, T, ws.offset.data(), y.data(), y.outerStride());
+    tl.from_chunks(ws.yacc.data(), ws.yacc.rows(), out_, T, ws.offset.data(), y.data(), y.outerStride());
   }
 
   void backward_time(const S* c, Workspace& ws, ConstMatRef<S> dy, bool want_p, bool want_x, Index i_lo, Index i_hi,
                      ParamsOut<S> dp) const {
     const auto& tl = ws.chunks;
     const Index T = ws.steps, tp = tl.padded();
-    tl.to_chunks(dy.data(), dy.outerStride(), out_, T, nullptr, ws.dyl.data(), tp);
+    tl.to_chunks(dy.data(), dy.outerStride(), out_, T, nullptr, ws.dyl.data(), ws.dyl.rows());
     S* z0 = ws.z.data();
     S* zt = ws.z.data() + tp;
     for (Index o = 0; o < out_; ++o)
@@ -579,8 +615,8 @@ class Lti {
   // dL/dx from the chunk layout's dL/dw; the steady-state start adds dL/du0 to the first step.
   void input_grad_time(Workspace& ws, MatRef<S> dx, Index i_lo, Index i_hi) const {
     const auto& tl = ws.chunks;
-    const Index tp = tl.padded();
-    tl.from_chunks(ws.du.data() + i_lo * tp, tp, i_hi - i_lo, ws.steps, nullptr, dx.data(), dx.outerStride());
+    tl.from_chunks(ws.du.data() + i_lo * ws.du.rows(), ws.du.rows(), i_hi - i_lo, ws.steps, nullptr, dx.data(),
+                   dx.outerStride());
     if (initial_ == InitialState::kSteadyState) {
       // w = u - u0 at every step (u0 = the first step's input); the gain path adds g u0.
       for (Index i = i_lo; i < i_hi; ++i)

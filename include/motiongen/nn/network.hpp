@@ -39,6 +39,9 @@ class Network {
   [[nodiscard]] std::string describe() const { return layer_.describe(); }
 
   [[nodiscard]] Workspace make_workspace(Shape shape) const { return layer_.make_workspace(shape); }
+  /// ws switched to `shape`: in place when its buffers fit (a smaller batch or fewer steps; true,
+  /// no allocation), else remade (false). See Reshapable in layer.hpp.
+  bool reshape(Workspace& ws, Shape shape) const { return reshape_workspace(layer_, ws, shape); }
 
   void forward(ConstMatRef<S> x, MatRef<S> y, Workspace& ws) const { layer_.forward(params_, x, y, ws); }
 

@@ -59,6 +59,24 @@ class Recurrent {
     ws.d_in.resize(cell_.input_size(), s.batch);
     return ws;
   }
+  // In place for at most the steps and batch the workspace was made for (each step's cell too).
+  [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
+    if constexpr (!Reshapable<Cell>) {
+      return false;
+    } else {
+      if (s.steps > static_cast<Index>(ws.cells.size()) || s.batch > ws.d_out.cols()) return false;
+      for (Index t = 0; t < s.steps; ++t)
+        if (!cell_.fits(ws.cells[static_cast<std::size_t>(t)], Shape{1, s.batch})) return false;
+      return true;
+    }
+  }
+  void reshape(Workspace& ws, Shape s) const {
+    if constexpr (Reshapable<Cell>) {
+      ws.steps = s.steps;
+      ws.batch = s.batch;
+      for (Index t = 0; t < s.steps; ++t) cell_.reshape(ws.cells[static_cast<std::size_t>(t)], Shape{1, s.batch});
+    }
+  }
 
   void init(ParamsOut<S> p, Rng& rng) const { cell_.init(p, rng); }
   void trainable(ParamsOut<S> m) const { cell_.trainable(m); }
@@ -73,18 +91,20 @@ class Recurrent {
       else in_t.bottomRows(nh_) = ws.cell_out.middleCols((t - 1) * B, B).bottomRows(nh_);
       cell_.forward(p, in_t, ws.cell_out.middleCols(t * B, B), ws.cells[static_cast<std::size_t>(t)]);
     }
-    y = ws.cell_out.topRows(ny);
+    y = ws.cell_out.topLeftCorner(ny, ws.steps * B);
   }
 
   void backward(ParamsIn<S> p, Workspace& ws, ConstMatRef<S> dy, MatRef<S> dx, Index dx_row, ParamsOut<S> dp) const {
     const Index B = ws.batch, nx = input_size(), ny = output_size();
     detail::check_backward<S>("Recurrent", nx, ny, param_size(), ws.steps * B, p, dy, dx, dx_row, dp);
-    ws.d_in.bottomRows(nh_).setZero();  // dL/dh_{T-1} from later steps: none
+    auto d_out = ws.d_out.leftCols(B);
+    auto d_in = ws.d_in.leftCols(B);
+    d_in.bottomRows(nh_).setZero();  // dL/dh_{T-1} from later steps: none
     for (Index t = ws.steps - 1; t >= 0; --t) {
-      ws.d_out.topRows(ny) = dy.middleCols(t * B, B);
-      ws.d_out.bottomRows(nh_) = ws.d_in.bottomRows(nh_);
-      cell_.backward(p, ws.cells[static_cast<std::size_t>(t)], ws.d_out, ws.d_in, 0, dp);
-      if (dx.size() != 0) dx.middleCols(t * B, B) = ws.d_in.middleRows(dx_row, dx.rows());
+      d_out.topRows(ny) = dy.middleCols(t * B, B);
+      d_out.bottomRows(nh_) = d_in.bottomRows(nh_);
+      cell_.backward(p, ws.cells[static_cast<std::size_t>(t)], d_out, d_in, 0, dp);
+      if (dx.size() != 0) dx.middleCols(t * B, B) = d_in.middleRows(dx_row, dx.rows());
     }
   }
 

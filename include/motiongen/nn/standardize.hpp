@@ -30,6 +30,8 @@ class Standardize {
   [[nodiscard]] Index param_size() const { return 2 * n_; }
   [[nodiscard]] Direction direction() const { return dir_; }
   [[nodiscard]] Workspace make_workspace(Shape s) const { return {s.cols()}; }
+  [[nodiscard]] bool fits(const Workspace&, Shape) const { return true; }
+  void reshape(Workspace& ws, Shape s) const { ws.cols = s.cols(); }
   [[nodiscard]] std::string describe() const {
     return motiongen::detail::concat(dir_ == Direction::kForward ? "Standardize(" : "Unstandardize(", n_, ")");
   }

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <optional>
 #include <vector>
 
 #include "motiongen/core/filters.hpp"
@@ -283,19 +284,19 @@ TrainReport train(nn::Network<L>& net, const SupervisedData& train_set, const Su
     return detail::scaled_sse(out, y, target_scale, lengths, val_steps, entries, dy) / entries;
   };
 
-  // One slot per shard: workspaces for the full and the last (partial) batch, buffers, gradient.
+  // One slot per shard: a workspace made for the full batch (reshaped in place for the last,
+  // partial one: nn::Network::reshape), buffers, gradient.
   check(opt.shards >= 1 && opt.threads >= 1, "train: shards and threads must be >= 1, got ", opt.shards, " and ",
         opt.threads);
   using Workspace = typename nn::Network<L>::Workspace;
   struct Shard {
-    std::vector<Workspace> ws;  // [0] full batch, [1] last batch (batch 1, unused, when the shard has none)
+    std::optional<Workspace> ws;
     Eigen::MatrixXd x, y, out, dy;
     std::vector<Index> lengths;
     Eigen::VectorXd grad;
     double sse = 0.0;
   };
   const Index K = opt.shards;
-  const Index last = static_cast<Index>(order.size()) % opt.batch;
   auto shard_begin = [&](Index batch, Index k) {
     return ThreadPool::block_begin(batch, static_cast<int>(K), static_cast<int>(k));
   };
@@ -303,10 +304,7 @@ TrainReport train(nn::Network<L>& net, const SupervisedData& train_set, const Su
   std::vector<Shard> shards(static_cast<std::size_t>(K));
   for (Index k = 0; k < K; ++k) {
     auto& sh = shards[static_cast<std::size_t>(k)];
-    for (Index batch : {opt.batch, last > 0 ? last : opt.batch}) {
-      const Index n = shard_size(batch, k);
-      sh.ws.push_back(net.make_workspace(nn::Shape{steps, std::max<Index>(n, 1)}));
-    }
+    sh.ws.emplace(net.make_workspace(nn::Shape{steps, std::max<Index>(shard_size(opt.batch, k), 1)}));
     sh.grad = Eigen::VectorXd::Zero(net.param_size());
   }
   ThreadPool pool(static_cast<int>(std::min<Index>(opt.threads, K)));
@@ -317,7 +315,6 @@ TrainReport train(nn::Network<L>& net, const SupervisedData& train_set, const Su
     Index count = 0;
     for (auto idx = batches.next(); !idx.empty(); idx = batches.next()) {
       const auto B = static_cast<Index>(idx.size());
-      const std::size_t slot = B == opt.batch ? 0 : 1;
       const double entries = detail::valid_entries(tr, idx);
       pool.run(K, [&](Index k, int) {
         auto& sh = shards[static_cast<std::size_t>(k)];
@@ -328,7 +325,8 @@ TrainReport train(nn::Network<L>& net, const SupervisedData& train_set, const Su
         detail::pack(tr, idx.subspan(static_cast<std::size_t>(shard_begin(B, k)), static_cast<std::size_t>(n)), steps,
                      sh.x, sh.y, sh.lengths);
         sh.out.resize(net.output_size(), sh.x.cols());
-        auto& ws = sh.ws[slot];
+        auto& ws = *sh.ws;
+        net.reshape(ws, nn::Shape{steps, n});  // in place: n <= the full batch's share
         net.layer().forward(net.params(), sh.x, sh.out, ws);
         sh.sse = detail::scaled_sse(sh.out, sh.y, target_scale, sh.lengths, steps, entries, sh.dy);
         net.layer().backward(net.params(), ws, sh.dy, nn::no_input_grad<double>(), 0, sh.grad);
