@@ -30,6 +30,7 @@ MEASURED, MODEL, ERROR = "#333333", "#d9822b", "#3b6fb6"
 DATASETS = {
     "EMPS": ("emps_test", "motor position", 1e3, "mm", None),
     "EMPS (dynoNet protocol)": ("emps_test", "motor position (pulses record)", 1e3, "mm", None),
+    "EMPS (dynoNet protocol, float)": ("emps_test", "motor position (pulses record)", 1e3, "mm", None),
     "Bouc-Wen": ("bouc_wen_test", "displacement", 1e3, "mm", (5.0, 5.4)),
     "Bouc-Wen (dynoNet protocol)": ("bouc_wen_test", "displacement", 1e3, "mm", (5.0, 5.4)),
     "Cascaded tanks": ("cascaded_tanks_test", "lower tank level (sensor)", 1.0, "V", None),

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -45,6 +46,7 @@ namespace sysid = motiongen::examples::sysid;
 double g_lr_override = 0.0;  // --lr
 std::string g_emps_model = "paper";  // --emps-model
 std::string g_bw_model = "batched";  // --bw-model
+bool g_float = false;                // --float (dynoNet's EMPS protocol in float32, as dynoNet trains)
 using S = double;  // EMPS's 24,841 steps through an integrator: double, as the issue asks
 
 MatrixX<S> row_of(const std::vector<double>& v, std::size_t n = 0) {
@@ -192,22 +194,27 @@ Result fit_emps(Model model, const MatrixX<S>& u, const MatrixX<S>& y, const Mat
 // dynoNet trains in float32; this runs in double. Every 1,000 iterations the fits on the training
 // record (what dynoNet's EMPS_test.py actually scores) and on the pulses record are written to
 // emps_dynonet_fits.csv.
-Result run_emps_dynonet(const MatrixX<S>& u, const MatrixX<S>& y, const MatrixX<S>& ut, const MatrixX<S>& yt,
+template <class T>
+Result run_emps_dynonet(const MatrixX<S>& u_d, const MatrixX<S>& y_d, const MatrixX<S>& ut_d, const MatrixX<S>& yt_d,
                         double ts, const examples::Options& opt, long iters) {
-  Network net(Sequential(Lti<S>(1, 10, 2, 2, 1), f_nn(10, 20, 5), Lti<S>(5, 1, 2, 2), Lti<S>::integrator(1, ts)));
+  const MatrixX<T> u = u_d.cast<T>(), y = y_d.cast<T>(), ut = ut_d.cast<T>(), yt = yt_d.cast<T>();
+  Network net(Sequential(Lti<T>(1, 10, 2, 2, 1), Sequential(Linear<T>(10, 20), Tanh<T>(20), Linear<T>(20, 5)),
+                         Lti<T>(5, 1, 2, 2), Lti<T>::integrator(1, ts)));
   Rng rng(opt.seed);
   net.init(rng);
   const Shape s{u.cols(), 1}, st{ut.cols(), 1};
   auto ws = net.make_workspace(s);
   auto wst = net.make_workspace(st);
-  MatrixX<S> yh(1, s.cols()), dy(1, s.cols()), yth(1, st.cols());
-  Adam<S> adam(net.param_size());
+  MatrixX<T> yh(1, s.cols()), dy(1, s.cols()), yth(1, st.cols());
+  Adam<T> adam(net.param_size());
+  // Fits and RMSE in double whatever T is.
+  const auto fit = [](const MatrixX<T>& a, const MatrixX<S>& b) { return fit_index<S>(a.template cast<S>(), b); };
   const double lr = g_lr_override > 0 ? g_lr_override : 1e-4;
   Result r;
-  r.name = "EMPS (dynoNet protocol)";
+  r.name = std::is_same_v<T, float> ? "EMPS (dynoNet protocol, float)" : "EMPS (dynoNet protocol)";
   r.params = net.param_size();
   net.forward(u, yh, ws);
-  r.fit_train_initial = fit_index<S>(yh, y);
+  r.fit_train_initial = fit(yh, y_d);
   std::ofstream fits(opt.out / "emps_dynonet_fits.csv");
   fits << "iteration,seconds,loss,fit_train_record,fit_pulses_record\n";
   Stopwatch sw;
@@ -215,8 +222,8 @@ Result run_emps_dynonet(const MatrixX<S>& u, const MatrixX<S>& y, const MatrixX<
   const long every = std::max(1L, std::min(1000L, iters / 10));
   for (long it = 0; it < iters; ++it) {
     net.forward(u, yh, ws);
-    const double loss = 10.0 * mse_loss<S>(yh, y, dy);
-    dy *= 10.0;
+    const double loss = 10.0 * static_cast<double>(mse_loss<T>(yh, y, dy));
+    dy *= T(10);
     check(std::isfinite(loss), "EMPS (dynoNet protocol): loss not finite at iteration ", it);
     r.loss_history.push_back(loss);
     net.zero_grad();
@@ -226,7 +233,7 @@ Result run_emps_dynonet(const MatrixX<S>& u, const MatrixX<S>& y, const MatrixX<
       train_seconds += sw.seconds();
       net.forward(u, yh, ws);
       net.forward(ut, yth, wst);
-      const double ft = fit_index<S>(yh, y), fp = fit_index<S>(yth, yt);
+      const double ft = fit(yh, y_d), fp = fit(yth, yt_d);
       fits << it + 1 << ',' << train_seconds << ',' << loss << ',' << ft << ',' << fp << '\n';
       std::printf("  %s  fit train record %.1f %%, pulses record %.1f %%\n",
                   progress_line(it + 1, iters, loss, std::nan(""), train_seconds).c_str(), ft, fp);
@@ -236,15 +243,16 @@ Result run_emps_dynonet(const MatrixX<S>& u, const MatrixX<S>& y, const MatrixX<
   r.iterations = iters;
   r.train_seconds = train_seconds;
   net.forward(u, yh, ws);
-  r.fit_train = fit_index<S>(yh, y);
+  r.fit_train = fit(yh, y_d);
   net.forward(ut, yth, wst);
-  r.fit_test = fit_index<S>(yth, yt);
-  r.rmse_test = 1000.0 * rmse<S>(yth.rightCols(yth.cols() - 20), yt.rightCols(yt.cols() - 20));
+  r.fit_test = fit(yth, yt_d);
+  const MatrixX<S> yth_d = yth.template cast<S>();
+  r.rmse_test = 1000.0 * rmse<S>(yth_d.rightCols(yth.cols() - 20), yt_d.rightCols(yt.cols() - 20));
   r.rmse_unit = "mm (pulses record, from sample 20)";
   r.published = "96.8 % (dynoNet; on the training record)";
   r.published_rmse = "2.64 mm (dynoNet; training record)";
   r.stable = all_stable(net);
-  write_series(opt.out / "emps_test.csv", yt, yth, ts);
+  write_series(opt.out / "emps_test.csv", yt_d, yth_d, ts);
   return r;
 }
 
@@ -256,7 +264,8 @@ Result run_emps(const fs::path& dir, const examples::Options& opt, long iters) {
   const double ts = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   // Paper: G(1->20, 3rd order) -> F(20->1) -> integrator. The repository's script instead puts a
   // second G after F: G(1->10, 2nd) -> F(10->5) -> G(5->1, 2nd) -> integrator (--emps-model repo).
-  if (g_emps_model == "dynonet") return run_emps_dynonet(u, y, ut, yt, ts, opt, iters);
+  if (g_emps_model == "dynonet")
+    return g_float ? run_emps_dynonet<float>(u, y, ut, yt, ts, opt, iters) : run_emps_dynonet<S>(u, y, ut, yt, ts, opt, iters);
   if (g_emps_model == "repo")
     return fit_emps(Sequential(Standardize<S>(1), g(1, 10, 3, 2, 1), f_nn(10, 20, 5), g(5, 1, 3, 2),
                                Lti<S>::integrator(1, ts)),
@@ -425,10 +434,16 @@ int main(int argc, char** argv) {
                     "schedule) or dynonet (dynoNet's BW_train.py: one 40,960-sample sequence, its scalers and model, "
                     "lr 2e-3; use --iters 10000)",
         "batched"},
+       {"float", "with --emps-model dynonet: train in float32, as dynoNet does (default: double)", "false"},
        {"lti-init", "range of the uniform initialization of LTI coefficients", "0.01"}});
   g_lti_init = std::stod(opt.extra["lti-init"]);
   g_emps_model = opt.extra["emps-model"];
   g_bw_model = opt.extra["bw-model"];
+  g_float = opt.extra["float"] == "true" || opt.extra["float"] == "1";
+  if (opt.extra["float"] != "true" && opt.extra["float"] != "false" && opt.extra["float"] != "1" && opt.extra["float"] != "0") {
+    std::cerr << "sysid_benchmarks: --float takes true or false, got '" << opt.extra["float"] << "'\n";
+    return 2;
+  }
   const std::string which = "," + opt.extra["datasets"] + ",";
   auto wanted = [&](const char* name) { return which.find(std::string(",") + name + ",") != std::string::npos; };
   g_lr_override = opt.extra["lr"].empty() ? 0.0 : std::stod(opt.extra["lr"]);

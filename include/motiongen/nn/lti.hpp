@@ -127,6 +127,9 @@ class Lti {
     MatrixX<S> sum_dy;  // B x O: dL/dy summed over time (steady-state gain path)
     VectorX<S> st;      // time lanes: chunk start states, n_a x R
     VectorX<double> trans;  // time lanes: A^tc and its scratch, 3 n_a^2
+    std::vector<const S*> lag_src;  // time lanes: the n_b + n_a gradient dot products' operands,
+    std::vector<Index> lag;         // their lags
+    VectorX<S> lag_out;             // and their values
     bool has_forward = false;
   };
 
@@ -243,6 +246,9 @@ class Lti {
       ws.z.resize(2 * tp);
       ws.st.resize(std::max<Index>(na_, 1) * detail::TimeLanes<S>::R);
       ws.trans.resize(3 * std::max<Index>(na_, 1) * std::max<Index>(na_, 1));
+      ws.lag_src.resize(static_cast<std::size_t>(nb_ + na_));
+      ws.lag.resize(static_cast<std::size_t>(nb_ + na_));
+      ws.lag_out.resize(nb_ + na_);
       ws.dbase.resize(B, in_);
       ws.sum_dy.resize(B, out_);
       return ws;
@@ -605,9 +611,17 @@ class Lti {
           z = zt;
         }
         if (want_p) {
+          // db_k = sum_t z(t) w(t - k - nk), da_j = -sum_t z(t) y(t - j): one pass over z per four lags.
           const S* yp = ws.ycomp.data() + (o * in_ + i) * tp;
-          for (Index k = 0; k < nb_; ++k) dp(b_index(o, i, k)) += tl.lag_dot(z, ws.w.col(i).data(), k + nk_);
-          for (Index j = 1; j <= na_; ++j) dp(a_index(o, i, j - 1)) -= tl.lag_dot(z, yp, j);
+          const Index nl = nb_ + na_;
+          const S** xs = ws.lag_src.data();
+          Index* lags = ws.lag.data();
+          for (Index k = 0; k < nb_; ++k) xs[k] = ws.w.col(i).data(), lags[k] = k + nk_;
+          for (Index j = 1; j <= na_; ++j) xs[nb_ + j - 1] = yp, lags[nb_ + j - 1] = j;
+          S* d = ws.lag_out.data();
+          tl.lag_dots(z, xs, lags, nl, d);
+          for (Index k = 0; k < nb_; ++k) dp(b_index(o, i, k)) += d[k];
+          for (Index j = 1; j <= na_; ++j) dp(a_index(o, i, j - 1)) -= d[nb_ + j - 1];
         }
         if (x_here) tl.adjoint_fir(b, nb_, nk_, z, ws.du.col(i).data());
       }

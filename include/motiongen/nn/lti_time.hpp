@@ -18,7 +18,7 @@
 //   4. the all-pole part again, every chunk from its true start state s_c: the exact response.
 // The adjoint (backward) runs the same all-pole filter in reverse time (dynoNet-notes 1.3:
 // z(t) = g(t) - sum_j a_j z(t + j)) with the same two passes and the same M across chunks, then
-// reduces the gradients over all rows: db_k = sum_t z(t) w(t - k - nk), da_j = -sum_t z(t) y(t - j),
+// reduces the gradients over all rows (one pass over z per four lags): db_k = sum_t z(t) w(t - k - nk), da_j = -sum_t z(t) y(t - j),
 // dw(s) = sum_k b_k z(s + k + nk). The results equal the sequential recurrence's to rounding
 // (tests/nn/test_lti.cpp compares both with the direct form and finite differences).
 #pragma once
@@ -170,24 +170,46 @@ struct TimeLanes {
     }
   }
 
-  /// sum_t z(t) x(t - lag) over the padded record (x = 0 before t = 0).
-  S lag_dot(const S* z, const S* x, Index lag) const {
-    V acc[NV], zv, xv;
-    for (int q = 0; q < NV; ++q) acc[q] = V{};
-    for (Index tau = std::min(lag, tc); tau < tc; ++tau) {
-      const S* zr = z + tau * R;
-      const S* xr = x + (tau - lag) * R;
-      for (int q = 0; q < NV; ++q) {
-        P::load(zv, zr + q * W);
-        P::load(xv, xr + q * W);
-        acc[q] += zv * xv;
+  /// out[k] = sum_t z(t) x_k(t - lags[k]) for K lags at once (one pass over z; two vectors of a
+  /// row at a time, so the 2K accumulators stay in registers).
+  template <int K>
+  void lag_dots(const S* z, const S* const* xs, const Index* lags, S* out) const {
+    Index lmax = 0;
+    for (int k = 0; k < K; ++k) lmax = std::max(lmax, std::min(lags[k], tc));
+    for (int k = 0; k < K; ++k) out[k] = S(0);
+    for (int qb = 0; qb < NV; qb += 2) {
+      V acc[K][2], z0, z1, x;
+      for (int k = 0; k < K; ++k) acc[k][0] = acc[k][1] = V{};
+      for (Index tau = lmax; tau < tc; ++tau) {
+        P::load(z0, z + tau * R + qb * W);
+        P::load(z1, z + tau * R + (qb + 1) * W);
+        for (int k = 0; k < K; ++k) {
+          const S* xr = xs[k] + (tau - lags[k]) * R + qb * W;
+          P::load(x, xr);
+          acc[k][0] += z0 * x;
+          P::load(x, xr + W);
+          acc[k][1] += z1 * x;
+        }
+      }
+      for (int k = 0; k < K; ++k) {
+        acc[k][0] += acc[k][1];
+        out[k] += P::sum(acc[k][0]);
       }
     }
-    for (int q = 1; q < NV; ++q) acc[0] += acc[q];
-    S s = P::sum(acc[0]);
-    for (Index tau = 0; tau < std::min(lag, tc); ++tau)
-      for (Index c = 0; c < R; ++c) s += z[tau * R + c] * at(x, c * tc + tau - lag);
-    return s;
+    for (Index tau = 0; tau < lmax; ++tau)
+      for (int k = 0; k < K; ++k)
+        for (Index c = 0; c < R; ++c) out[k] += z[tau * R + c] * at(xs[k], c * tc + tau - lags[k]);
+  }
+  /// lag_dots for any number of lags, in groups of at most four.
+  void lag_dots(const S* z, const S* const* xs, const Index* lags, Index n, S* out) const {
+    for (Index k0 = 0; k0 < n; k0 += 4) {
+      switch (std::min<Index>(4, n - k0)) {
+        case 1: lag_dots<1>(z, xs + k0, lags + k0, out + k0); break;
+        case 2: lag_dots<2>(z, xs + k0, lags + k0, out + k0); break;
+        case 3: lag_dots<3>(z, xs + k0, lags + k0, out + k0); break;
+        default: lag_dots<4>(z, xs + k0, lags + k0, out + k0); break;
+      }
+    }
   }
 
   /// du(s) += sum_k b_k z(s + k + nk) (z = 0 past the padded end).
