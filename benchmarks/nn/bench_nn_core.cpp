@@ -121,15 +121,14 @@ void BM_FinDwhInference90(benchmark::State& state) {
 BENCHMARK(BM_FinDwhInference90<float>)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FinDwhInference90<double>)->Unit(benchmark::kMicrosecond);
 
-// dynoNet's EMPS model on the whole 24,841-step record (B = 1), one training iteration: the
-// long-single-sequence case (dynoNet-notes 2: "1900 seconds" for its EMPS training run).
-void BM_EmpsModelIteration(benchmark::State& state) {
-  using S = double;
-  Network net(Sequential(Lti<S>(1, 20, 4, 3, 1), Linear<S>(20, 20), Tanh<S>(20), Linear<S>(20, 1),
-                         Lti<S>::integrator(1, 1e-3)));
+// One training iteration (forward + backward from a fixed dL/dy) of a one-input, one-output model
+// on one record of `steps` samples, timed by `state`: the long-record benchmarks below.
+template <class Net>
+void record_iterations(benchmark::State& state, Net& net, Index steps) {
+  using S = typename Net::Scalar;
   Rng rng(1);
   net.init(rng);
-  const Shape s{24841, 1};
+  const Shape s{steps, 1};
   auto ws = net.make_workspace(s);
   const MatrixX<S> x = pool<S>(1, s.cols(), 2), dy = pool<S>(1, s.cols(), 3);
   MatrixX<S> y(1, s.cols());
@@ -138,6 +137,15 @@ void BM_EmpsModelIteration(benchmark::State& state) {
     net.backward(ws, dy);
     benchmark::DoNotOptimize(net.grads().data());
   }
+}
+
+// dynoNet's EMPS model on the whole 24,841-step record (B = 1), one training iteration: the
+// long-single-sequence case (dynoNet-notes 2: "1900 seconds" for its EMPS training run).
+void BM_EmpsModelIteration(benchmark::State& state) {
+  using S = double;
+  Network net(Sequential(Lti<S>(1, 20, 4, 3, 1), Linear<S>(20, 20), Tanh<S>(20), Linear<S>(20, 1),
+                         Lti<S>::integrator(1, 1e-3)));
+  record_iterations(state, net, 24841);
 }
 BENCHMARK(BM_EmpsModelIteration)->Unit(benchmark::kMillisecond);
 
@@ -157,17 +165,7 @@ template <class S>
 void BM_LongRecordWH(benchmark::State& state) {
   Network net(Sequential(lanes(Lti<S>(1, 8, 3, 3, 1), state), Linear<S>(8, 16), Tanh<S>(16), Linear<S>(16, 8),
                          lanes(Lti<S>(8, 1, 3, 3), state)));
-  Rng rng(1);
-  net.init(rng);
-  const Shape s{65000, 1};
-  auto ws = net.make_workspace(s);
-  const MatrixX<S> x = pool<S>(1, s.cols(), 2), dy = pool<S>(1, s.cols(), 3);
-  MatrixX<S> y(1, s.cols());
-  for (auto _ : state) {
-    net.forward(x, y, ws);
-    net.backward(ws, dy);
-    benchmark::DoNotOptimize(net.grads().data());
-  }
+  record_iterations(state, net, 65000);
 }
 BENCHMARK(BM_LongRecordWH<float>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LongRecordWH<double>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
@@ -181,17 +179,7 @@ void BM_BoucWenModelIteration(benchmark::State& state) {
   Network net(Sum(Sequential(lanes(Lti<S>(1, 8, 3, 3, 1), state), F(Linear<S>(8, 10), Tanh<S>(10), Linear<S>(10, 4)),
                              lanes(Lti<S>(4, 4, 3, 3), state), F(Linear<S>(4, 10), Tanh<S>(10), Linear<S>(10, 1))),
                   lanes(Lti<S>(1, 1, 2, 2, 1), state)));
-  Rng rng(1);
-  net.init(rng);
-  const Shape s{40960, 1};
-  auto ws = net.make_workspace(s);
-  const MatrixX<S> x = pool<S>(1, s.cols(), 2), dy = pool<S>(1, s.cols(), 3);
-  MatrixX<S> y(1, s.cols());
-  for (auto _ : state) {
-    net.forward(x, y, ws);
-    net.backward(ws, dy);
-    benchmark::DoNotOptimize(net.grads().data());
-  }
+  record_iterations(state, net, 40960);
 }
 BENCHMARK(BM_BoucWenModelIteration<float>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BoucWenModelIteration<double>)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -188,6 +188,40 @@ Result fit_emps(Model model, const MatrixX<S>& u, const MatrixX<S>& y, const Mat
   return r;
 }
 
+// The loop of dynoNet's protocols: full-record Adam at a fixed learning rate, no clipping, no
+// schedule. loss() runs after the forward pass into yh and fills dy; every 1,000 iterations (a
+// tenth of a shorter run) fits() gives the (training, test) record fits after fresh forward passes
+// into yh and yth, appended to `csv` and printed. Returns the training seconds without the logging.
+template <class Net, class M, class LossFn, class FitFn>
+double dynonet_loop(Net& net, const M& u, const M& ut, M& yh, M& yth, M& dy, typename Net::Workspace& ws,
+                    typename Net::Workspace& wst, long iters, double lr, LossFn loss, FitFn fits, std::ofstream& csv,
+                    const char* who, const char* test_name, std::vector<double>& history) {
+  Adam<typename Net::Scalar> adam(net.param_size());
+  Stopwatch sw;
+  double seconds = 0.0;
+  const long every = std::max(1L, std::min(1000L, iters / 10));
+  for (long it = 0; it < iters; ++it) {
+    net.forward(u, yh, ws);
+    const double l = loss();
+    check(std::isfinite(l), who, ": loss not finite at iteration ", it);
+    history.push_back(l);
+    net.zero_grad();
+    net.backward(ws, dy);
+    adam.step(net.params(), net.grads(), lr);
+    if ((it + 1) % every == 0 || it + 1 == iters) {
+      seconds += sw.seconds();
+      net.forward(u, yh, ws);
+      net.forward(ut, yth, wst);
+      const auto [ft, fp] = fits();
+      csv << it + 1 << ',' << seconds << ',' << l << ',' << ft << ',' << fp << '\n';
+      std::printf("  %s  fit train record %.1f %%, %s %.1f %%\n",
+                  progress_line(it + 1, iters, l, std::nan(""), seconds).c_str(), ft, test_name, fp);
+      sw = Stopwatch();
+    }
+  }
+  return seconds;
+}
+
 // dynoNet's own EMPS protocol, as its examples/EMPS/EMPS_train.py runs it: G1(1->10, n_b = n_a = 2,
 // n_k = 1) -> F(10->20->5, tanh, PyTorch init) -> G2(5->1, 2, 2) -> cumsum * Ts, raw data (V in,
 // m out), loss 10 * MSE over the whole record, Adam lr 1e-4 with no clipping and no schedule.
@@ -206,7 +240,6 @@ Result run_emps_dynonet(const MatrixX<S>& u_d, const MatrixX<S>& y_d, const Matr
   auto ws = net.make_workspace(s);
   auto wst = net.make_workspace(st);
   MatrixX<T> yh(1, s.cols()), dy(1, s.cols()), yth(1, st.cols());
-  Adam<T> adam(net.param_size());
   // Fits and RMSE in double whatever T is.
   const auto fit = [](const MatrixX<T>& a, const MatrixX<S>& b) { return fit_index<S>(a.template cast<S>(), b); };
   const double lr = g_lr_override > 0 ? g_lr_override : 1e-4;
@@ -217,31 +250,12 @@ Result run_emps_dynonet(const MatrixX<S>& u_d, const MatrixX<S>& y_d, const Matr
   r.fit_train_initial = fit(yh, y_d);
   std::ofstream fits(opt.out / "emps_dynonet_fits.csv");
   fits << "iteration,seconds,loss,fit_train_record,fit_pulses_record\n";
-  Stopwatch sw;
-  double train_seconds = 0.0;
-  const long every = std::max(1L, std::min(1000L, iters / 10));
-  for (long it = 0; it < iters; ++it) {
-    net.forward(u, yh, ws);
-    const double loss = 10.0 * static_cast<double>(mse_loss<T>(yh, y, dy));
-    dy *= T(10);
-    check(std::isfinite(loss), "EMPS (dynoNet protocol): loss not finite at iteration ", it);
-    r.loss_history.push_back(loss);
-    net.zero_grad();
-    net.backward(ws, dy);
-    adam.step(net.params(), net.grads(), lr);
-    if ((it + 1) % every == 0 || it + 1 == iters) {
-      train_seconds += sw.seconds();
-      net.forward(u, yh, ws);
-      net.forward(ut, yth, wst);
-      const double ft = fit(yh, y_d), fp = fit(yth, yt_d);
-      fits << it + 1 << ',' << train_seconds << ',' << loss << ',' << ft << ',' << fp << '\n';
-      std::printf("  %s  fit train record %.1f %%, pulses record %.1f %%\n",
-                  progress_line(it + 1, iters, loss, std::nan(""), train_seconds).c_str(), ft, fp);
-      sw = Stopwatch();
-    }
-  }
+  r.train_seconds = dynonet_loop(
+      net, u, ut, yh, yth, dy, ws, wst, iters, lr,
+      [&] { const double l = 10.0 * static_cast<double>(mse_loss<T>(yh, y, dy)); dy *= T(10); return l; },
+      [&] { return std::pair{fit(yh, y_d), fit(yth, yt_d)}; }, fits, "EMPS (dynoNet protocol)", "pulses record",
+      r.loss_history);
   r.iterations = iters;
-  r.train_seconds = train_seconds;
   net.forward(u, yh, ws);
   r.fit_train = fit(yh, y_d);
   net.forward(ut, yth, wst);
@@ -296,7 +310,6 @@ Result run_bouc_wen_dynonet(const MatrixX<S>& u_raw, const MatrixX<S>& y_raw, co
   auto wst = net.make_workspace(st);
   MatrixX<S> yh(1, s.cols()), dy(1, s.cols()), yth(1, st.cols());
   const Index lengths[1] = {s.cols()};
-  Adam<S> adam(net.param_size());
   const double lr = g_lr_override > 0 ? g_lr_override : 2e-3;
   const auto fit_from = [&](const MatrixX<S>& a, const MatrixX<S>& b) {
     return fit_index<S>(a.rightCols(a.cols() - kSkip), b.rightCols(b.cols() - kSkip));
@@ -308,30 +321,11 @@ Result run_bouc_wen_dynonet(const MatrixX<S>& u_raw, const MatrixX<S>& y_raw, co
   r.fit_train_initial = fit_from(yh, y);
   std::ofstream fits(opt.out / "bouc_wen_dynonet_fits.csv");
   fits << "iteration,seconds,loss,fit_train_record,fit_test_multisine\n";
-  Stopwatch sw;
-  double train_seconds = 0.0;
-  const long every = std::max(1L, std::min(1000L, iters / 10));
-  for (long it = 0; it < iters; ++it) {
-    net.forward(u, yh, ws);
-    const double loss = masked_mse_loss<S>(yh, y, lengths, dy, kSkip);
-    check(std::isfinite(loss), "Bouc-Wen (dynoNet protocol): loss not finite at iteration ", it);
-    r.loss_history.push_back(loss);
-    net.zero_grad();
-    net.backward(ws, dy);
-    adam.step(net.params(), net.grads(), lr);
-    if ((it + 1) % every == 0 || it + 1 == iters) {
-      train_seconds += sw.seconds();
-      net.forward(u, yh, ws);
-      net.forward(ut, yth, wst);
-      const double ft = fit_from(yh, y), fp = fit_from(yth, yt);
-      fits << it + 1 << ',' << train_seconds << ',' << loss << ',' << ft << ',' << fp << '\n';
-      std::printf("  %s  fit train record %.1f %%, test multisine %.1f %%\n",
-                  progress_line(it + 1, iters, loss, std::nan(""), train_seconds).c_str(), ft, fp);
-      sw = Stopwatch();
-    }
-  }
+  r.train_seconds = dynonet_loop(
+      net, u, ut, yh, yth, dy, ws, wst, iters, lr, [&] { return masked_mse_loss<S>(yh, y, lengths, dy, kSkip); },
+      [&] { return std::pair{fit_from(yh, y), fit_from(yth, yt)}; }, fits, "Bouc-Wen (dynoNet protocol)",
+      "test multisine", r.loss_history);
   r.iterations = iters;
-  r.train_seconds = train_seconds;
   net.forward(u, yh, ws);
   r.fit_train = fit_from(yh, y);
   net.forward(ut, yth, wst);

@@ -42,6 +42,28 @@ concept HasVisit = requires(const L& l) { l.visit(Index{0}, [](const auto&, Inde
 
 template <class... Ls> using FirstScalar = typename std::tuple_element_t<0, std::tuple<Ls...>>::Scalar;
 
+// Whether every child fits its workspace for shape s (a child that cannot reshape never does),
+// and the reshape of all children: shared by Sequential and the parallel composites.
+template <class... Ls, class... Ws>
+bool children_fit(const std::tuple<Ls...>& layers, const std::tuple<Ws...>& ws, Shape s) {
+  return [&]<std::size_t... I>(std::index_sequence<I...>) {
+    auto one = [&]<std::size_t J>() {
+      if constexpr (Reshapable<std::tuple_element_t<J, std::tuple<Ls...>>>) return std::get<J>(layers).fits(std::get<J>(ws), s);
+      else return false;
+    };
+    return (one.template operator()<I>() && ...);
+  }(std::index_sequence_for<Ls...>{});
+}
+template <class... Ls, class... Ws>
+void reshape_children(const std::tuple<Ls...>& layers, std::tuple<Ws...>& ws, Shape s) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    auto one = [&]<std::size_t J>() {
+      if constexpr (Reshapable<std::tuple_element_t<J, std::tuple<Ls...>>>) std::get<J>(layers).reshape(std::get<J>(ws), s);
+    };
+    (one.template operator()<I>(), ...);
+  }(std::index_sequence_for<Ls...>{});
+}
+
 template <class... Ls>
 std::string describe_all(const char* name, const std::tuple<Ls...>& layers) {
   std::string s = std::string(name) + "(";
@@ -142,20 +164,12 @@ class Sequential {
   template <std::size_t I> [[nodiscard]] Index offset() const { return offsets_[I]; }
 
   [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
-    bool ok = true;
-    if constexpr (kN > 1) ok = s.cols() <= ws.acts[0].cols();
-    each([&]<std::size_t I>() {
-      using Li = std::tuple_element_t<I, std::tuple<Ls...>>;
-      if constexpr (Reshapable<Li>) ok = ok && std::get<I>(layers_).fits(std::get<I>(ws.layers), s);
-      else ok = false;
-    });
-    return ok;
+    if constexpr (kN > 1)
+      if (s.cols() > ws.acts[0].cols()) return false;
+    return detail::children_fit(layers_, ws.layers, s);
   }
   void reshape(Workspace& ws, Shape s) const {
-    each([&]<std::size_t I>() {
-      using Li = std::tuple_element_t<I, std::tuple<Ls...>>;
-      if constexpr (Reshapable<Li>) std::get<I>(layers_).reshape(std::get<I>(ws.layers), s);
-    });
+    detail::reshape_children(layers_, ws.layers, s);
     ws.cols = s.cols();
   }
 
@@ -272,19 +286,10 @@ class Parallel {
   template <std::size_t I> [[nodiscard]] Index offset() const { return offsets_[I]; }
 
   [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
-    bool ok = kN == 1 || s.cols() <= ws.dx_tmp.cols();
-    each([&]<std::size_t I>() {
-      using Li = std::tuple_element_t<I, std::tuple<Ls...>>;
-      if constexpr (Reshapable<Li>) ok = ok && std::get<I>(layers_).fits(std::get<I>(ws.layers), s);
-      else ok = false;
-    });
-    return ok;
+    return (kN == 1 || s.cols() <= ws.dx_tmp.cols()) && children_fit(layers_, ws.layers, s);
   }
   void reshape(Workspace& ws, Shape s) const {
-    each([&]<std::size_t I>() {
-      using Li = std::tuple_element_t<I, std::tuple<Ls...>>;
-      if constexpr (Reshapable<Li>) std::get<I>(layers_).reshape(std::get<I>(ws.layers), s);
-    });
+    reshape_children(layers_, ws.layers, s);
     ws.cols = s.cols();
   }
 

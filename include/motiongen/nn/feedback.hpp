@@ -82,22 +82,13 @@ class Feedback {
   }
   // In place for at most the steps and batch the workspace was made for (each step's F too).
   [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
-    if constexpr (!Reshapable<F>) {
-      return false;
-    } else {
-      if (s.steps > static_cast<Index>(ws.fws.size()) || s.batch > ws.gy.cols()) return false;
-      for (Index t = 0; t < s.steps; ++t)
-        if (!f_.fits(ws.fws[static_cast<std::size_t>(t)], Shape{1, s.batch})) return false;
-      return true;
-    }
+    return s.batch <= ws.gy.cols() && detail::steps_fit(f_, ws.fws, s);
   }
   void reshape(Workspace& ws, Shape s) const {
-    if constexpr (Reshapable<F>) {
-      ws.steps = s.steps;
-      ws.batch = s.batch;
-      ws.has_forward = false;
-      for (Index t = 0; t < s.steps; ++t) f_.reshape(ws.fws[static_cast<std::size_t>(t)], Shape{1, s.batch});
-    }
+    ws.steps = s.steps;
+    ws.batch = s.batch;
+    ws.has_forward = false;
+    detail::reshape_steps(f_, ws.fws, s);
   }
 
   void init(ParamsOut<S> p, Rng& rng) const {

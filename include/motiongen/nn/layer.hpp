@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -93,6 +94,27 @@ concept Reshapable = Layer<L> && requires(const L& layer, typename L::Workspace&
   { layer.fits(cws, shape) } -> std::same_as<bool>;
   layer.reshape(ws, shape);
 };
+
+namespace detail {
+/// For layers that keep one workspace of `inner` per time step (Recurrent, Feedback): whether
+/// the first s.steps of them hold one step of s.batch sequences, and their reshape.
+template <class L>
+bool steps_fit(const L& inner, const std::vector<typename L::Workspace>& per_step, Shape s) {
+  if constexpr (!Reshapable<L>) {
+    return false;
+  } else {
+    if (s.steps > static_cast<Index>(per_step.size())) return false;
+    for (Index t = 0; t < s.steps; ++t)
+      if (!inner.fits(per_step[static_cast<std::size_t>(t)], Shape{1, s.batch})) return false;
+    return true;
+  }
+}
+template <class L>
+void reshape_steps(const L& inner, std::vector<typename L::Workspace>& per_step, Shape s) {
+  if constexpr (Reshapable<L>)
+    for (Index t = 0; t < s.steps; ++t) inner.reshape(per_step[static_cast<std::size_t>(t)], Shape{1, s.batch});
+}
+}  // namespace detail
 
 /// ws for shape s: in place when the layer can reshape and ws's buffers fit s (returns true, no
 /// allocation), else a fresh workspace (returns false).

@@ -61,21 +61,12 @@ class Recurrent {
   }
   // In place for at most the steps and batch the workspace was made for (each step's cell too).
   [[nodiscard]] bool fits(const Workspace& ws, Shape s) const {
-    if constexpr (!Reshapable<Cell>) {
-      return false;
-    } else {
-      if (s.steps > static_cast<Index>(ws.cells.size()) || s.batch > ws.d_out.cols()) return false;
-      for (Index t = 0; t < s.steps; ++t)
-        if (!cell_.fits(ws.cells[static_cast<std::size_t>(t)], Shape{1, s.batch})) return false;
-      return true;
-    }
+    return s.batch <= ws.d_out.cols() && detail::steps_fit(cell_, ws.cells, s);
   }
   void reshape(Workspace& ws, Shape s) const {
-    if constexpr (Reshapable<Cell>) {
-      ws.steps = s.steps;
-      ws.batch = s.batch;
-      for (Index t = 0; t < s.steps; ++t) cell_.reshape(ws.cells[static_cast<std::size_t>(t)], Shape{1, s.batch});
-    }
+    ws.steps = s.steps;
+    ws.batch = s.batch;
+    detail::reshape_steps(cell_, ws.cells, s);
   }
 
   void init(ParamsOut<S> p, Rng& rng) const { cell_.init(p, rng); }
