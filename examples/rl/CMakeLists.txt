@@ -1,5 +1,5 @@
 # rl: PPO on standard tasks (Pendulum-v1; InvertedPendulum-v4 in MuJoCo when motiongen::mujoco is built).
-if(TARGET motiongen_mujoco AND EXISTS ${PROJECT_SOURCE_DIR}/include/motiongen/sim/mujoco/inverted_pendulum.hpp AND FALSE)
+if(TARGET motiongen_mujoco)
   motiongen_add_example(ppo_standard_tasks SOURCES ppo_standard_tasks.cpp LIBS motiongen_mujoco)
   target_compile_definitions(ppo_standard_tasks PRIVATE MOTIONGEN_HAVE_MUJOCO=1)
 else()

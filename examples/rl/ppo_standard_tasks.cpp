@@ -11,6 +11,7 @@
 // its normalizer (policy_<task>_seed<k>.bin; reloaded and checked to act identically).
 // Output: curve_<task>.csv (task, seed, env_steps, eval_return, train_return, seconds),
 // summary.json (mean_return per task and seed), ppo_learning_curves.png.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -45,6 +46,7 @@ struct TaskConfig {
   Index envs = 32;
   long steps = 0;          // environment steps of training
   long eval_every = 0;     // environment steps between evaluations
+  bool anneal_lr = false;  // the learning rate decays linearly to 0 over the run (CleanRL's anneal_lr)
   Index eval_episodes = 10;
   double published = 0.0;  // the return compared with
   std::string published_source;
@@ -59,8 +61,9 @@ TaskConfig pendulum_config(const examples::Options& opt) {
   c.ppo.mini_epochs = 10;
   c.ppo.gamma = 0.95;
   c.ppo.lambda = 0.95;
-  c.ppo.learning_rate = 5e-4;  // the thesis's rate, fixed: the adaptive one oscillated here (README)
+  c.ppo.learning_rate = 5e-4;  // the thesis's rate, decayed linearly: the adaptive one oscillated here (README)
   c.ppo.adaptive_lr = false;
+  c.anneal_lr = true;
   c.ppo.hidden = {64, 64, 64};
   c.ppo.reward_scale = 0.1;
   c.ppo.init_log_std = -0.5;
@@ -71,6 +74,30 @@ TaskConfig pendulum_config(const examples::Options& opt) {
   c.published_source = "SB3 zoo PPO, 100k steps (rl-baselines3-zoo benchmark.md)";
   return c;
 }
+
+#ifdef MOTIONGEN_HAVE_MUJOCO
+TaskConfig inverted_pendulum_config(const examples::Options& opt) {
+  TaskConfig c;
+  c.name = "inverted_pendulum";
+  c.envs = 16;
+  c.ppo.horizon = 64;
+  c.ppo.minibatch = 256;
+  c.ppo.mini_epochs = 5;
+  c.ppo.gamma = 0.99;
+  c.ppo.lambda = 0.95;
+  c.ppo.learning_rate = 5e-4;
+  c.ppo.adaptive_lr = false;
+  c.anneal_lr = true;
+  c.ppo.hidden = {64, 64, 64};
+  c.ppo.reward_scale = 0.1;
+  c.steps = opt.pick(200'000L, 100'000L, 4'096L);
+  c.eval_every = opt.pick(8'192L, 10'240L, 2'048L);
+  c.eval_episodes = opt.pick(10, 5, 2);
+  c.published = 1000.0;
+  c.published_source = "SB3 PPO, huggingface.co/qgallouedec/ppo-InvertedPendulum-v2-288745441: 1000 +- 0 (the maximum)";
+  return c;
+}
+#endif
 
 template <class Env>
 double evaluate(rl::GaussianPolicy<S>& policy, Env env, Index episodes, std::uint64_t seed) {
@@ -112,6 +139,9 @@ RunResult run_task(const TaskConfig& cfg, Factory make_env, std::uint64_t seed, 
   double last_train = std::nan("");
   RunResult rr;
   while (ppo.env_steps() < cfg.steps) {
+    if (cfg.anneal_lr)
+      ppo.set_learning_rate(cfg.ppo.learning_rate *
+                            std::max(1e-3, 1.0 - static_cast<double>(ppo.env_steps()) / static_cast<double>(cfg.steps)));
     const rl::PpoEpochStats st = ppo.train_epoch(venv);
     if (st.episodes > 0) last_train = st.mean_return;
     if (st.env_steps >= next_eval || st.env_steps >= cfg.steps) {
@@ -164,6 +194,7 @@ int main(int argc, char** argv) {
          {"steps", "training steps per task and seed (0: the mode's default)", "0"},
          {"lr", "initial learning rate (0: the task's default)", "0"},
          {"kl", "KL threshold of the adaptive learning rate (0: the task's default; negative: fixed rate)", "0"},
+         {"anneal", "1: decay the learning rate linearly to 0, 0: do not (empty: the task's default)", ""},
          {"gamma", "discount (0: the task's default)", "0"}});
     fs::create_directories(opt.out);
     const int threads = std::stoi(opt.extra.at("threads"));
@@ -188,6 +219,7 @@ int main(int argc, char** argv) {
             c.ppo.adaptive_lr = false;
           }
           if (const double v = std::stod(opt.extra.at("gamma")); v > 0) c.ppo.gamma = v;
+          if (!opt.extra.at("anneal").empty()) c.anneal_lr = opt.extra.at("anneal") == "1";
         };
         if (task == "pendulum") {
           cfg = pendulum_config(opt);

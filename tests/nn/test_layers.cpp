@@ -165,6 +165,49 @@ TEST(Activation, VectorizedTanhMatchesStdTanh) {
   EXPECT_LE(worst_f, 4 * 1.2e-7);
 }
 
+// The ELU layer's vectorized path against std::expm1 (alpha 1 and 0.5), double and float: a dense
+// sweep across the switch between the series and the exp form at x = -0.1, positive inputs passed
+// through, the derivative y + alpha below 0 and 1 above, NaN kept.
+TEST(Activation, VectorizedEluMatchesStdExpm1) {
+  const Index m = 4001;
+  MatrixX<double> xs(2, m);
+  for (Index k = 0; k < m; ++k) {
+    const double v = 1e-9 * std::pow(60.0 / 1e-9, static_cast<double>(k) / static_cast<double>(m - 1));
+    xs(0, k) = -v, xs(1, k) = v;
+  }
+  for (double alpha : {1.0, 0.5}) {
+    const Elu<double> e(2, activation::Elu{alpha});
+    auto ws = e.make_workspace(Shape{1, m});
+    MatrixX<double> y(2, m);
+    e.forward(VectorX<double>(), xs, y, ws);
+    const Elu<float> ef(2, activation::Elu{alpha});
+    auto wsf = ef.make_workspace(Shape{1, m});
+    const MatrixX<float> xf = xs.cast<float>();
+    MatrixX<float> yf(2, m);
+    ef.forward(VectorX<float>(), xf, yf, wsf);
+    double worst = 0.0, worst_f = 0.0;
+    for (Index k = 0; k < m; ++k) {
+      const double ref = alpha * std::expm1(xs(0, k)), ref_f = alpha * std::expm1(static_cast<double>(xf(0, k)));
+      worst = std::max(worst, std::abs(y(0, k) - ref) / std::abs(ref));
+      worst_f = std::max(worst_f, std::abs(static_cast<double>(yf(0, k)) - ref_f) / std::abs(ref_f));
+      EXPECT_NEAR(ws.deriv(0, k), ref + alpha, 1e-15);
+      EXPECT_EQ(y(1, k), xs(1, k));
+      EXPECT_EQ(ws.deriv(1, k), 1.0);
+    }
+    EXPECT_LE(worst, 4 * 2.23e-16) << alpha;
+    EXPECT_LE(worst_f, 4 * 1.2e-7) << alpha;
+  }
+  const Elu<double> e(3);
+  auto ws = e.make_workspace(Shape{1, 1});
+  MatrixX<double> x(3, 1), y(3, 1);
+  x << std::nan(""), -std::numeric_limits<double>::infinity(), 0.0;
+  e.forward(VectorX<double>(), x, y, ws);
+  EXPECT_TRUE(std::isnan(y(0, 0)));
+  EXPECT_EQ(y(1, 0), -1.0);
+  EXPECT_EQ(y(2, 0), 0.0);
+  EXPECT_EQ(ws.deriv(2, 0), 1.0);  // at the kink: the left piece's y + alpha = 1 as well
+}
+
 TEST(Compose, SequentialStackGradients) {
   Sequential net(Linear<double>(3, 8), Tanh<double>(8), Linear<double>(8, 6), Softplus<double>(6),
                  Linear<double>(6, 4, Init::kXavier), Sigmoid<double>(4), Linear<double>(4, 2), Elu<double>(2));

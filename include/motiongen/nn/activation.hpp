@@ -73,6 +73,32 @@ struct Elu {
   double alpha = 1.0;
   template <class S> S value(S x) const { return x > S(0) ? x : S(alpha) * std::expm1(x); }
   template <class S> S deriv(S x, S y) const { return x > S(0) ? S(1) : y + S(alpha); }
+  // Whole arrays at once, vectorized (PPO's 512-wide ELU layers spent most of a policy
+  // evaluation in libm's scalar expm1). float: Eigen's vectorized expm1. double (Eigen 3.4 has no
+  // vectorized double expm1): e^x − 1 through Eigen's vectorized exp for x <= −0.1, and above that
+  // the Taylor series of expm1 to x^10 (next term < 3e-16 relative), so the subtraction never
+  // cancels badly. Within 4 ulp of std::expm1 (tested); NaN stays NaN. Each step is its own
+  // statement in a form Eigen 3.4 vectorizes (measured: a select between a constant and an
+  // expression, or an exp inside a select, runs one scalar at a time, 20-30x slower).
+  template <class X, class Y, class D>
+  void block(const X& x, Y&& y, D&& d) const {
+    using S = typename std::decay_t<X>::Scalar;
+    const S a = S(alpha);
+    d = (x > S(0)).select(S(0), x);  // the negative part (NaN kept)
+    if constexpr (std::is_same_v<S, float>) {
+      y = d.expm1();
+    } else {
+      y = d.exp() - S(1);
+      d = d * (S(1) + d * (S(1) / S(2) + d * (S(1) / S(6) + d * (S(1) / S(24) + d * (S(1) / S(120) +
+          d * (S(1) / S(720) + d * (S(1) / S(5040) + d * (S(1) / S(40320) + d * (S(1) / S(362880) +
+          d * (S(1) / S(3628800)))))))))));
+      y = (x > S(-0.1)).select(d, y);
+    }
+    y *= a;
+    y = (x > S(0)).select(x, y);
+    d = y + a;
+    d = (x > S(0)).select(S(1), d);
+  }
   [[nodiscard]] std::string describe_params() const { return motiongen::detail::concat(",alpha=", alpha); }
 };
 /// y = scale * x + offset with fixed constants (e.g. the "+1" after softplus in a Beta head).

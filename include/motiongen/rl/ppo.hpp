@@ -136,6 +136,12 @@ class Ppo {
   [[nodiscard]] nn::Network<Critic>& critic() { return critic_; }
   [[nodiscard]] const PpoOptions& options() const { return opt_; }
   [[nodiscard]] double learning_rate() const { return lr_; }
+  /// Sets the learning rate of the next update: a caller's schedule (e.g. the linear decay to 0
+  /// over the run that CleanRL uses; with adaptive_lr the adaptive rule continues from it).
+  void set_learning_rate(double lr) {
+    check(lr > 0 && std::isfinite(lr), "Ppo::set_learning_rate: need a positive finite rate, got ", lr);
+    lr_ = lr;
+  }
   [[nodiscard]] long env_steps() const { return env_steps_; }
 
   /// One collection of `horizon` steps on `envs` and the update on it. The first call resets

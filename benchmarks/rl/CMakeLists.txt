@@ -1,0 +1,1 @@
+motiongen_add_benchmark(bench_rl SOURCES bench_rl.cpp)
