@@ -20,6 +20,7 @@ option(MOTIONGEN_INSTALL "Generate install rules" ${MOTIONGEN_TOP_LEVEL})
 option(MOTIONGEN_WITH_URDF "Fail if urdfdom (component motiongen::urdf) is missing" OFF)
 option(MOTIONGEN_WITH_FCL "Fail if FCL or libccd (component motiongen::fcl) is missing" OFF)
 option(MOTIONGEN_WITH_SCENE "Fail if nlohmann/json (component motiongen::scene) is missing" OFF)
+option(MOTIONGEN_WITH_MUJOCO "Fail if MuJoCo (component motiongen::mujoco) is missing" OFF)
 set(MOTIONGEN_DATA_DIR "$ENV{MOTIONGEN_DATA_DIR}" CACHE PATH
     "Folder with the public system-identification datasets (shared/data); empty skips those tests")
 
@@ -62,6 +63,9 @@ if(MOTIONGEN_HAVE_FCL)
 endif()
 if(MOTIONGEN_HAVE_SCENE)
   motiongen_component(scene nlohmann_json::nlohmann_json)  # collision/scene_file.hpp: JSON scene files
+endif()
+if(MOTIONGEN_HAVE_MUJOCO)
+  motiongen_component(mujoco mujoco::mujoco)  # sim/mujoco/*.hpp: MuJoCo 2.2.2 models, environments, tasks
 endif()
 
 # ---- Options for project targets only (tests, examples, benchmarks) ---------------------------

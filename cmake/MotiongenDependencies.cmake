@@ -45,3 +45,23 @@ else()
   set(_motiongen_scene_found OFF)
 endif()
 motiongen_optional_component(SCENE _motiongen_scene_found nlohmann-json3-dev)
+
+# MuJoCo 2.2.2 (motiongen::mujoco; Debian libmujoco-dev). Two packaging gaps of Debian's config
+# (rl-notes.md sec. 5.1): it calls find_dependency(OpenGL), which needs libopengl-dev, and its
+# imported target lists /usr/include/libqhull_r/ as an include directory, so without libqhull-dev
+# the generate step fails ("includes non-existent path"). Count MuJoCo as found only when every
+# include directory it names exists, so that a missing libqhull-dev skips the component with the
+# package named instead of breaking the configuration.
+find_package(mujoco QUIET)
+set(_motiongen_mujoco_found OFF)
+if(mujoco_FOUND AND TARGET mujoco::mujoco)
+  set(_motiongen_mujoco_found ON)
+  get_target_property(_motiongen_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  foreach(_dir IN LISTS _motiongen_mujoco_includes)
+    if(_dir AND NOT _dir MATCHES "^\\$<" AND NOT EXISTS "${_dir}")
+      message(STATUS "motiongen: MuJoCo's CMake target names the missing include directory ${_dir}")
+      set(_motiongen_mujoco_found OFF)
+    endif()
+  endforeach()
+endif()
+motiongen_optional_component(MUJOCO _motiongen_mujoco_found "libmujoco-dev libqhull-dev libopengl-dev")

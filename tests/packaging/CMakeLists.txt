@@ -1,5 +1,5 @@
 # A downstream project, built by .ci/run in two ways:
-#   MOTIONGEN_CONSUMER_MODE=installed     find_package(motiongen CONFIG REQUIRED COMPONENTS urdf scene fcl)
+#   MOTIONGEN_CONSUMER_MODE=installed     find_package(motiongen CONFIG REQUIRED COMPONENTS urdf scene fcl mujoco)
 #   MOTIONGEN_CONSUMER_MODE=subdirectory  add_subdirectory(<motiongen source>)
 cmake_minimum_required(VERSION 3.22)
 project(motiongen_consumer LANGUAGES CXX)
@@ -12,7 +12,7 @@ if(MOTIONGEN_CONSUMER_MODE STREQUAL "installed")
   if(motiongen_FOUND)
     message(FATAL_ERROR "find_package(motiongen COMPONENTS no_such_component) should fail")
   endif()
-  find_package(motiongen 0.1 CONFIG REQUIRED COMPONENTS urdf scene fcl)
+  find_package(motiongen 0.1 CONFIG REQUIRED COMPONENTS urdf scene fcl mujoco)
 elseif(MOTIONGEN_CONSUMER_MODE STREQUAL "subdirectory")
   set(MOTIONGEN_SOURCE_DIR "" CACHE PATH "motiongen source tree")
   add_subdirectory(${MOTIONGEN_SOURCE_DIR} motiongen)
@@ -31,3 +31,8 @@ target_link_libraries(consumer_collision PRIVATE motiongen::scene motiongen::fcl
 add_executable(consumer_nn nn_main.cpp)
 target_link_libraries(consumer_nn PRIVATE motiongen::motiongen)
 target_compile_options(consumer_nn PRIVATE -Wall -Wextra -Wpedantic -Werror)
+
+# MuJoCo (found again through the package's find_dependency(mujoco)) through its component.
+add_executable(consumer_mujoco mujoco_main.cpp)
+target_link_libraries(consumer_mujoco PRIVATE motiongen::mujoco)
+target_compile_options(consumer_mujoco PRIVATE -Wall -Wextra -Wpedantic -Werror)

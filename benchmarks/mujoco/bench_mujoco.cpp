@@ -1,0 +1,110 @@
+// The MuJoCo bridge's overhead on Gymnasium's InvertedPendulum-v4 model:
+//   BM_RawMjStep                mj_step on the model with a fixed ctrl, and the same resets the
+//                               environment makes (mj_resetData, U(±0.01) noise, mj_forward) when
+//                               the pole passes 0.2 rad; items/s = physics steps per second
+//   BM_InvertedPendulumEnvStep  InvertedPendulum::step with the same fixed action, reset when an
+//                               episode ends; items/s = environment steps per second (2 physics
+//                               steps each)
+//   BM_PpoInvertedPendulum/threads  PPO end to end on 16 such environments (the configuration of
+//                               examples/rl/ppo_standard_tasks: 64 steps collected per
+//                               environment, then 5 mini-epochs of minibatch 256, 64-64-64 ELU
+//                               networks in float); items/s = environment steps per second,
+//                               collection, policy inference and the update included
+// The bridge's cost per physics step is 1 − 2 · (env items/s) / (raw items/s), from one run; PPO's
+// end-to-end rate against the raw rate is 2 · (PPO items/s) / (raw items/s).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include <vector>
+
+#include "motiongen/rl/ppo.hpp"
+#include "motiongen/rl/vector_env.hpp"
+#include "motiongen/sim/mujoco/inverted_pendulum.hpp"
+
+namespace {
+
+using namespace motiongen;
+using motiongen::sim::mujoco::InvertedPendulum;
+
+constexpr double kAction = 0.1;  // a fixed push: the pole falls within a few dozen steps
+
+void BM_RawMjStep(benchmark::State& state) {
+  const auto model = InvertedPendulum::make_model();
+  sim::mujoco::Data data(*model);
+  const mjModel* m = model->get();
+  mjData* d = data.get();
+  Rng rng(1);
+  auto reset = [&] {
+    mj_resetData(m, d);
+    for (int i = 0; i < 2; ++i) d->qpos[i] += rng.uniform(-0.01, 0.01);
+    for (int i = 0; i < 2; ++i) d->qvel[i] += rng.uniform(-0.01, 0.01);
+    mj_forward(m, d);
+  };
+  reset();
+  long long resets = 0;
+  for (auto _ : state) {
+    d->ctrl[0] = kAction;
+    mj_step(m, d);
+    if (std::abs(d->qpos[1]) > InvertedPendulum::kAngleLimit) {
+      reset();
+      ++resets;
+    }
+    benchmark::DoNotOptimize(d->qpos);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["resets"] = static_cast<double>(resets);
+}
+BENCHMARK(BM_RawMjStep);
+
+void BM_InvertedPendulumEnvStep(benchmark::State& state) {
+  InvertedPendulum env;
+  Rng rng(1);
+  Eigen::Vector4d obs;
+  rl::StepResult result(4);
+  const Eigen::VectorXd action = Eigen::VectorXd::Constant(1, kAction);
+  env.reset(rng, obs);
+  long long resets = 0;
+  for (auto _ : state) {
+    env.step(action, result);
+    if (result.done()) {
+      env.reset(rng, obs);
+      ++resets;
+    }
+    benchmark::DoNotOptimize(result.observation.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["resets"] = static_cast<double>(resets);
+  state.counters["physics_steps_per_item"] = InvertedPendulum::kFrameSkip;
+}
+BENCHMARK(BM_InvertedPendulumEnvStep);
+
+void BM_PpoInvertedPendulum(benchmark::State& state) {
+  rl::PpoOptions o;
+  o.horizon = 64;
+  o.minibatch = 256;
+  o.mini_epochs = 5;
+  o.gamma = 0.99;
+  o.adaptive_lr = false;
+  o.hidden = {64, 64, 64};
+  o.reward_scale = 0.1;
+  const auto model = InvertedPendulum::make_model();
+  std::vector<InvertedPendulum> envs;
+  for (int k = 0; k < 16; ++k) envs.emplace_back(model);
+  rl::VectorEnv<InvertedPendulum> venv(std::move(envs), 1, static_cast<int>(state.range(0)));
+  rl::Ppo<float> ppo(4, 1, venv.action_low(), venv.action_high(), o, 1);
+  ppo.train_epoch(venv);
+  double collect = 0, update = 0;
+  for (auto _ : state) {
+    const auto st = ppo.train_epoch(venv);
+    collect += st.collect_seconds;
+    update += st.update_seconds;
+  }
+  state.SetItemsProcessed(state.iterations() * 16 * 64);
+  state.counters["collect_share"] = collect / (collect + update);
+}
+BENCHMARK(BM_PpoInvertedPendulum)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
