@@ -91,6 +91,7 @@ void BM_PpoInvertedPendulum(benchmark::State& state) {
   const auto model = InvertedPendulum::make_model();
   std::vector<InvertedPendulum> envs;
   for (int k = 0; k < 16; ++k) envs.emplace_back(model);
+  o.threads = static_cast<int>(state.range(0));
   rl::VectorEnv<InvertedPendulum> venv(std::move(envs), 1, static_cast<int>(state.range(0)));
   rl::Ppo<float> ppo(4, 1, venv.action_low(), venv.action_high(), o, 1);
   ppo.train_epoch(venv);
@@ -103,7 +104,7 @@ void BM_PpoInvertedPendulum(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 16 * 64);
   state.counters["collect_share"] = collect / (collect + update);
 }
-BENCHMARK(BM_PpoInvertedPendulum)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PpoInvertedPendulum)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

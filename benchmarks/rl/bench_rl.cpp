@@ -2,7 +2,7 @@
 //   BM_VectorEnvStep/N/threads     one vectorized step of N Pendulum-v1 environments
 //   BM_PolicyInference/B           the thesis's actor 57 → 512 → 256 → 128 → 11 (ELU, float) on B
 //                                  observations (normalization, forward, sampling)
-//   BM_PpoEpoch                    one PPO epoch with the thesis's networks on a synthetic task of
+//   BM_PpoEpoch/threads            one PPO epoch with the thesis's networks on a synthetic task of
 //                                  the pre-grasp task's sizes (57 observations, 11 actions): 64
 //                                  environments × 16 steps collected, 5 mini-epochs of minibatch
 //                                  512; items = environment steps
@@ -37,7 +37,7 @@ void BM_VectorEnvStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * n);
 }
-BENCHMARK(BM_VectorEnvStep)->Args({64, 1})->Args({64, 2})->Args({1024, 1})->Args({1024, 2})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_VectorEnvStep)->Args({64, 1})->Args({64, 2})->Args({1024, 1})->Args({1024, 2})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 void BM_PolicyInference(benchmark::State& state) {
   const auto B = static_cast<Index>(state.range(0));
@@ -87,6 +87,7 @@ void BM_PpoEpoch(benchmark::State& state) {
   PpoOptions o;  // thesis networks and rates
   o.horizon = 16;
   o.minibatch = 512;
+  o.threads = static_cast<int>(state.range(0));
   VectorEnv<SyntheticTask> venv(std::vector<SyntheticTask>(64), 1, 1);
   Ppo<float> ppo(57, 11, venv.action_low(), venv.action_high(), o, 1);
   ppo.train_epoch(venv);
@@ -99,7 +100,7 @@ void BM_PpoEpoch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 64 * 16);
   state.counters["collect_share"] = collect / (collect + update);
 }
-BENCHMARK(BM_PpoEpoch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PpoEpoch)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_PpoPendulumEpoch(benchmark::State& state) {
   PpoOptions o;  // examples/rl/ppo_standard_tasks.cpp's Pendulum settings
@@ -110,13 +111,14 @@ void BM_PpoPendulumEpoch(benchmark::State& state) {
   o.adaptive_lr = false;
   o.reward_scale = 0.1;
   o.init_log_std = -0.5;
+  o.threads = static_cast<int>(state.range(0));
   VectorEnv<Pendulum> venv(std::vector<Pendulum>(32), 1, static_cast<int>(state.range(0)));
   Ppo<float> ppo(3, 1, venv.action_low(), venv.action_high(), o, 1);
   ppo.train_epoch(venv);
   for (auto _ : state) benchmark::DoNotOptimize(ppo.train_epoch(venv).kl);
   state.SetItemsProcessed(state.iterations() * 32 * 64);
 }
-BENCHMARK(BM_PpoPendulumEpoch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PpoPendulumEpoch)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 DPI = 130
-SEED_COLOURS = ["#3b6fb6", "#d9822b", "#2e9e5b", "#b63b6f", "#6f3bb6"]
+SEED_COLOURS = plt.get_cmap("tab10").colors  # one colour per seed, up to ten
 TITLES = {"pendulum": "Pendulum-v1", "inverted_pendulum": "InvertedPendulum-v4 (MuJoCo)"}
 
 
@@ -38,7 +38,7 @@ def main():
     tasks = [t for t in summary.get("tasks", {}) if (out / f"curve_{t}.csv").exists()]
     if not tasks:
         raise SystemExit(f"{out}: no curve_<task>.csv with a task in summary.json")
-    fig, axes = plt.subplots(1, len(tasks), figsize=(6.2 * len(tasks), 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(tasks), figsize=(6.4 * len(tasks), 5.6), squeeze=False)
     for ax, task in zip(axes[0], tasks):
         rows = read_rows(out / f"curve_{task}.csv")
         seeds = sorted({int(r["seed"]) for r in rows})
@@ -49,18 +49,18 @@ def main():
             ev = [float(r["eval_return"]) for r in mine]
             tr = [float(r["train_return"]) for r in mine]
             final = summary["tasks"][task]["seeds"].get(str(seed), {}).get("mean_return", float("nan"))
-            ax.plot(steps, ev, color=colour, lw=1.6, label=f"seed {seed}: eval (final {final:.0f})")
+            ax.plot(steps, ev, color=colour, lw=1.6, label=f"seed {seed} (final {final:.0f})")
             ax.plot([s for s, v in zip(steps, tr) if not math.isnan(v)], [v for v in tr if not math.isnan(v)],
                     color=colour, lw=0.8, ls=":")
         published = summary["tasks"][task].get("published_return")
         if published is not None:
-            ax.axhline(published, color="#777777", ls="--", lw=1.0,
-                       label=f"published {published:.0f} ({summary['tasks'][task].get('published_source', '')})")
-        ax.set_title(TITLES.get(task, task))
+            ax.axhline(published, color="#777777", ls="--", lw=1.0, label=f"published {published:.0f}")
+        source = summary["tasks"][task].get("published_source", "")
+        ax.set_title(f"{TITLES.get(task, task)}\npublished: {source}", fontsize=9)
         ax.set_xlabel("environment steps (thousands)")
         ax.set_ylabel("episode return")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, frameon=False)
     fig.suptitle("PPO (motiongen rl/): deterministic evaluation (solid) and training episodes (dotted)", fontsize=10)
     fig.tight_layout()
     fig.savefig(out / "ppo_learning_curves.png", dpi=DPI)

@@ -94,7 +94,7 @@ TaskConfig inverted_pendulum_config(const examples::Options& opt) {
   c.eval_every = opt.pick(8'192L, 10'240L, 2'048L);
   c.eval_episodes = opt.pick(10, 5, 2);
   c.published = 1000.0;
-  c.published_source = "SB3 PPO, huggingface.co/qgallouedec/ppo-InvertedPendulum-v2-288745441: 1000 +- 0 (the maximum)";
+  c.published_source = "SB3 PPO, Hugging Face qgallouedec/ppo-InvertedPendulum-v2-288745441: 1000 +- 0";
   return c;
 }
 #endif
@@ -132,7 +132,9 @@ RunResult run_task(const TaskConfig& cfg, Factory make_env, std::uint64_t seed, 
   std::vector<Env> envs;
   for (Index k = 0; k < cfg.envs; ++k) envs.push_back(make_env());
   rl::VectorEnv<Env> venv(std::move(envs), seed, threads);
-  rl::Ppo<S> ppo(venv.observation_size(), venv.action_size(), venv.action_low(), venv.action_high(), cfg.ppo, seed);
+  rl::PpoOptions ppo_options = cfg.ppo;
+  ppo_options.threads = threads;  // the update's two shards on up to two threads (same result)
+  rl::Ppo<S> ppo(venv.observation_size(), venv.action_size(), venv.action_low(), venv.action_high(), ppo_options, seed);
   const std::uint64_t eval_seed = 1000003ull;  // the same evaluation starts for every seed
   nn::Stopwatch sw;
   long next_eval = 0;

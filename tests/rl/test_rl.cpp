@@ -260,7 +260,10 @@ PpoOptions small_ppo() {
 
 Eigen::VectorXd ppo_params_after(int threads, int epochs) {
   VectorEnv<Pendulum> venv(std::vector<Pendulum>(4), 11, threads);
-  auto ppo = std::make_unique<Ppo<double>>(3, 1, venv.action_low(), venv.action_high(), small_ppo(), 11);
+  PpoOptions o = small_ppo();
+  o.shards = 3;  // the minibatch's gradient in three slices, on `threads` threads
+  o.threads = threads;
+  auto ppo = std::make_unique<Ppo<double>>(3, 1, venv.action_low(), venv.action_high(), o, 11);
   for (int e = 0; e < epochs; ++e) {
     const auto st = ppo->train_epoch(venv);
     EXPECT_EQ(st.env_steps, 64L * (e + 1));
@@ -272,8 +275,9 @@ Eigen::VectorXd ppo_params_after(int threads, int epochs) {
 }
 
 TEST(Ppo, DeterministicForASeedWhateverTheThreadCount) {
-  const Eigen::VectorXd p1 = ppo_params_after(1, 8), p2 = ppo_params_after(2, 8);
+  const Eigen::VectorXd p1 = ppo_params_after(1, 8), p2 = ppo_params_after(2, 8), p3 = ppo_params_after(3, 8);
   EXPECT_TRUE(p1 == p2);
+  EXPECT_TRUE(p1 == p3);
   // Training moved the parameters (the comparison can fail).
   VectorEnv<Pendulum> venv(std::vector<Pendulum>(4), 11, 1);
   Ppo<double> fresh(3, 1, venv.action_low(), venv.action_high(), small_ppo(), 11);

@@ -14,6 +14,10 @@
 // fixed learning rate or rl_games' adaptive one (÷1.5 when the epoch's mean KL exceeds twice the
 // threshold, ×1.5 below half of it, within [1e-6, 1e-2]).
 //
+// Each minibatch's gradient is computed in `shards` fixed slices (2 by default), each with its own
+// workspaces and gradient vectors, on up to `threads` threads, and summed in slice order: the
+// result depends on the number of slices, never on the threads (tested).
+//
 // The networks are separate: the actor (policy.hpp: ELU MLP for μ beside a free log-std) and a
 // critic of the same hidden sizes with one output. Networks run in S (float by default);
 // environments, statistics and advantages are double. Deterministic for a seed: the reset
@@ -57,6 +61,8 @@ struct PpoOptions {
   bool normalize_value = true;
   bool normalize_advantage = true;
   bool clip_value = true;
+  Index shards = 2;           // each minibatch's gradient is computed in this many fixed slices,
+  int threads = 1;            // on this many threads (the result depends on shards only)
   HiddenSizes hidden{};       // 512, 256, 128 (thesis)
   double init_log_std = 0.0;  // σ = 1, as rl_games' fixed_sigma
 };
@@ -115,6 +121,9 @@ class Ppo {
         critic_adam_(critic_.param_size()),
         rng_(seed),
         lr_(opt.learning_rate) {
+    check(opt.shards >= 1 && opt.threads >= 1, "Ppo: shards and threads must be >= 1, got ", opt.shards, " and ",
+          opt.threads);
+    pool_ = std::make_unique<ThreadPool>(static_cast<int>(std::min<Index>(opt.threads, opt.shards)));
     check(opt.horizon >= 1 && opt.minibatch >= 1 && opt.mini_epochs >= 1, "Ppo: horizon, minibatch and mini_epochs must be >= 1");
     check(opt.gamma >= 0 && opt.gamma <= 1 && opt.lambda >= 0 && opt.lambda <= 1, "Ppo: gamma and lambda must lie in [0, 1]");
     check(opt.clip > 0 && opt.learning_rate > 0 && opt.kl_threshold > 0 && opt.max_grad_norm > 0 && opt.reward_scale > 0,
@@ -183,6 +192,16 @@ class Ppo {
   }
 
  private:
+  struct Shard {
+    Index begin = 0, count = 0;  // columns [begin, begin + count) of each minibatch
+    MatrixX<S> x, y, dy, v, dv;
+    std::unique_ptr<typename GaussianActor<S>::Workspace> actor_ws;
+    std::unique_ptr<typename Critic::Workspace> critic_ws;
+    VectorX<S> actor_grad, critic_grad;
+    Eigen::VectorXd mu, ls;
+    double actor_loss = 0, critic_loss = 0, kl = 0, clipped = 0;
+  };
+
   double value_of(S z) const {
     return opt_.normalize_value ? value_stats_.denormalize(static_cast<double>(z)) : static_cast<double>(z);
   }
@@ -208,16 +227,28 @@ class Ppo {
     env_actions_ = Eigen::MatrixXd(A, N);
     actor_ws_step_ = std::make_unique<typename GaussianActor<S>::Workspace>(policy_.actor().make_workspace(nn::Shape{1, N}));
     critic_ws_step_ = std::make_unique<typename Critic::Workspace>(critic_.make_workspace(nn::Shape{1, N}));
-    x_mb_ = MatrixX<S>(O, M);
-    y_mb_ = MatrixX<S>(2 * A, M);
-    dy_mb_ = MatrixX<S>(2 * A, M);
-    v_mb_ = MatrixX<S>(1, M);
-    dv_mb_ = MatrixX<S>(1, M);
-    actor_ws_mb_ = std::make_unique<typename GaussianActor<S>::Workspace>(policy_.actor().make_workspace(nn::Shape{1, M}));
-    critic_ws_mb_ = std::make_unique<typename Critic::Workspace>(critic_.make_workspace(nn::Shape{1, M}));
+    // Minibatch shards: fixed contiguous slices of every minibatch (the result depends on their
+    // number, never on the threads computing them).
+    const Index K = std::min(opt_.shards, M);
+    shards_.clear();
+    shards_.resize(static_cast<std::size_t>(K));
+    for (Index k = 0; k < K; ++k) {
+      Shard& sh = shards_[static_cast<std::size_t>(k)];
+      sh.begin = ThreadPool::block_begin(M, static_cast<int>(K), static_cast<int>(k));
+      sh.count = ThreadPool::block_begin(M, static_cast<int>(K), static_cast<int>(k + 1)) - sh.begin;
+      sh.x = MatrixX<S>(O, sh.count);
+      sh.y = MatrixX<S>(2 * A, sh.count);
+      sh.dy = MatrixX<S>(2 * A, sh.count);
+      sh.v = MatrixX<S>(1, sh.count);
+      sh.dv = MatrixX<S>(1, sh.count);
+      sh.actor_ws = std::make_unique<typename GaussianActor<S>::Workspace>(policy_.actor().make_workspace(nn::Shape{1, sh.count}));
+      sh.critic_ws = std::make_unique<typename Critic::Workspace>(critic_.make_workspace(nn::Shape{1, sh.count}));
+      sh.actor_grad = VectorX<S>::Zero(policy_.actor().param_size());
+      sh.critic_grad = VectorX<S>::Zero(critic_.param_size());
+      sh.mu = Eigen::VectorXd(A);
+      sh.ls = Eigen::VectorXd(A);
+    }
     final_value_ = Eigen::VectorXd(N);
-    mu_tmp_ = Eigen::VectorXd(A);
-    ls_tmp_ = Eigen::VectorXd(A);
     order_.resize(static_cast<std::size_t>(B));
     std::iota(order_.begin(), order_.end(), Index{0});
     started_ = false;
@@ -296,7 +327,7 @@ class Ppo {
   }
 
   void update(PpoEpochStats& st) {
-    const Index T = opt_.horizon, N = n_envs_, B = T * N, M = opt_.minibatch, A = policy_.action_size();
+    const Index T = opt_.horizon, N = n_envs_, B = T * N, M = opt_.minibatch;
     compute_gae(reward_, value_, next_value_, terminated_, done_, opt_.gamma, opt_.lambda, adv_, ret_);
     // Flatten to the sample order c = t·N + n (row-major over T × N).
     adv_flat_.resize(B);
@@ -319,54 +350,33 @@ class Ppo {
       vold_flat_[c] = value_to_net(vold_flat_[c]);
     }
     auto& actor = policy_.actor();
-    const double eps = opt_.clip;
     double a_loss = 0, c_loss = 0, ent = 0, kl_sum = 0, clipped = 0, gnorm = 0;
     long steps = 0, samples = 0;
+    const Index K = static_cast<Index>(shards_.size());
     for (Index e = 0; e < opt_.mini_epochs; ++e) {
       rng_.shuffle(order_.begin(), order_.end());
       double epoch_kl = 0;
       long epoch_samples = 0;
       for (Index b0 = 0; b0 < B; b0 += M) {
-        for (Index j = 0; j < M; ++j) x_mb_.col(j) = obs_.col(order_[static_cast<std::size_t>(b0 + j)]);
-        actor.forward(x_mb_, y_mb_, *actor_ws_mb_);
-        critic_.forward(x_mb_, v_mb_, *critic_ws_mb_);
-        ls_tmp_ = y_mb_.col(0).tail(A).template cast<double>();
-        const Eigen::VectorXd& ls = ls_tmp_;
-        const double inv_m = 1.0 / static_cast<double>(M);
-        dy_mb_.setZero();
-        for (Index j = 0; j < M; ++j) {
-          const Index c = order_[static_cast<std::size_t>(b0 + j)];
-          mu_tmp_ = y_mb_.col(j).head(A).template cast<double>();
-          const Eigen::VectorXd& mu = mu_tmp_;
-          const double logp = gaussian::log_prob(act_.col(c), mu, ls);
-          const double ratio = std::exp(logp - logp_[c]);
-          const double adv = adv_flat_[c];
-          const SurrogateTerm sur = clipped_surrogate(ratio, adv, eps);
-          a_loss += sur.loss;
-          if (sur.clipped) clipped += 1;
-          else gaussian::add_log_prob_grad(act_.col(c), mu, ls, sur.dloss_dlogp * inv_m, dy_mb_.col(j).head(A),
-                                           dy_mb_.col(j).tail(A));
-          for (Index i = 0; i < A; ++i) {
-            const double m = mu[i];
-            const double g = 2.0 * std::max(m - 1.1, 0.0) + 2.0 * std::min(m + 1.1, 0.0);
-            dy_mb_(i, j) += static_cast<S>(opt_.bounds_loss_coef * g * inv_m);
-            dy_mb_(A + i, j) -= static_cast<S>(opt_.entropy_coef * inv_m);
+        pool_->run(K, [&](Index k, int) { shard_gradient(shards_[static_cast<std::size_t>(k)], b0); });
+        // Reduced in shard order, whichever thread computed which shard.
+        actor.grads() = shards_[0].actor_grad;
+        critic_.grads() = shards_[0].critic_grad;
+        for (Index k = 0; k < K; ++k) {
+          const Shard& sh = shards_[static_cast<std::size_t>(k)];
+          if (k > 0) {
+            actor.grads() += sh.actor_grad;
+            critic_.grads() += sh.critic_grad;
           }
-          const double kl = gaussian::kl(mu_.col(c), log_std_old_, mu, ls);
-          kl_sum += kl;
-          epoch_kl += kl;
-          // Critic, in normalized value units.
-          const ValueTerm vt = value_loss(static_cast<double>(v_mb_(0, j)), vold_flat_[c], ret_flat_[c], eps, opt_.clip_value);
-          c_loss += vt.loss;
-          dv_mb_(0, j) = static_cast<S>(0.5 * opt_.critic_coef * vt.dloss_dv * inv_m);
+          a_loss += sh.actor_loss;
+          c_loss += sh.critic_loss;
+          kl_sum += sh.kl;
+          epoch_kl += sh.kl;
+          clipped += sh.clipped;
         }
-        ent += gaussian::entropy(ls) * static_cast<double>(M);
+        ent += gaussian::entropy(shards_[0].ls) * static_cast<double>(M);
         samples += M;
         epoch_samples += M;
-        actor.zero_grad();
-        critic_.zero_grad();
-        actor.backward(*actor_ws_mb_, dy_mb_);
-        critic_.backward(*critic_ws_mb_, dv_mb_);
         const double norm = std::sqrt(static_cast<double>(actor.grads().squaredNorm()) +
                                       static_cast<double>(critic_.grads().squaredNorm()));
         check(std::isfinite(norm), "Ppo: the gradient is not finite (epoch ", epoch_, ")");
@@ -395,6 +405,47 @@ class Ppo {
     st.grad_norm = gnorm / static_cast<double>(steps);
   }
 
+  // One shard of the minibatch starting at b0: its samples' losses and their gradients with respect
+  // to both networks' parameters (into the shard's own vectors), each scaled by 1/M of the whole
+  // minibatch, so that the shards' sum is the minibatch's gradient.
+  void shard_gradient(Shard& sh, Index b0) {
+    const Index A = policy_.action_size(), n = sh.count;
+    const double eps = opt_.clip, inv_m = 1.0 / static_cast<double>(opt_.minibatch);
+    const auto& actor = policy_.actor();
+    sh.actor_grad.setZero();
+    sh.critic_grad.setZero();
+    sh.actor_loss = sh.critic_loss = sh.kl = sh.clipped = 0;
+    for (Index j = 0; j < n; ++j) sh.x.col(j) = obs_.col(order_[static_cast<std::size_t>(b0 + sh.begin + j)]);
+    actor.layer().forward(actor.params(), sh.x, sh.y, *sh.actor_ws);
+    critic_.layer().forward(critic_.params(), sh.x, sh.v, *sh.critic_ws);
+    sh.ls = sh.y.col(0).tail(A).template cast<double>();
+    sh.dy.setZero();
+    for (Index j = 0; j < n; ++j) {
+      const Index c = order_[static_cast<std::size_t>(b0 + sh.begin + j)];
+      sh.mu = sh.y.col(j).head(A).template cast<double>();
+      const double logp = gaussian::log_prob(act_.col(c), sh.mu, sh.ls);
+      const double ratio = std::exp(logp - logp_[c]);
+      const SurrogateTerm sur = clipped_surrogate(ratio, adv_flat_[c], eps);
+      sh.actor_loss += sur.loss;
+      if (sur.clipped) sh.clipped += 1;
+      else gaussian::add_log_prob_grad(act_.col(c), sh.mu, sh.ls, sur.dloss_dlogp * inv_m, sh.dy.col(j).head(A),
+                                       sh.dy.col(j).tail(A));
+      for (Index i = 0; i < A; ++i) {
+        const double m = sh.mu[i];
+        const double g = 2.0 * std::max(m - 1.1, 0.0) + 2.0 * std::min(m + 1.1, 0.0);
+        sh.dy(i, j) += static_cast<S>(opt_.bounds_loss_coef * g * inv_m);
+        sh.dy(A + i, j) -= static_cast<S>(opt_.entropy_coef * inv_m);
+      }
+      sh.kl += gaussian::kl(mu_.col(c), log_std_old_, sh.mu, sh.ls);
+      // Critic, in normalized value units.
+      const ValueTerm vt = value_loss(static_cast<double>(sh.v(0, j)), vold_flat_[c], ret_flat_[c], eps, opt_.clip_value);
+      sh.critic_loss += vt.loss;
+      sh.dv(0, j) = static_cast<S>(0.5 * opt_.critic_coef * vt.dloss_dv * inv_m);
+    }
+    actor.layer().backward(actor.params(), *sh.actor_ws, sh.dy, nn::no_input_grad<S>(), 0, sh.actor_grad);
+    critic_.layer().backward(critic_.params(), *sh.critic_ws, sh.dv, nn::no_input_grad<S>(), 0, sh.critic_grad);
+  }
+
   PpoOptions opt_;
   GaussianPolicy<S> policy_;
   nn::Network<Critic> critic_;
@@ -411,12 +462,14 @@ class Ppo {
   Eigen::VectorXd logp_, log_std_old_;
   Eigen::MatrixXd reward_, value_, next_value_, adv_, ret_;
   BoolMatrix terminated_, done_;
-  Eigen::VectorXd adv_flat_, ret_flat_, vold_flat_, final_value_, mu_tmp_, ls_tmp_;
-  // Step and minibatch buffers.
-  MatrixX<S> x_step_, y_step_, v_step_, x_mb_, y_mb_, dy_mb_, v_mb_, dv_mb_;
+  Eigen::VectorXd adv_flat_, ret_flat_, vold_flat_, final_value_;
+  // Step buffers.
+  MatrixX<S> x_step_, y_step_, v_step_;
   Eigen::MatrixXd env_actions_;
-  std::unique_ptr<typename GaussianActor<S>::Workspace> actor_ws_step_, actor_ws_mb_;
-  std::unique_ptr<typename Critic::Workspace> critic_ws_step_, critic_ws_mb_;
+  std::unique_ptr<typename GaussianActor<S>::Workspace> actor_ws_step_;
+  std::unique_ptr<typename Critic::Workspace> critic_ws_step_;
+  std::vector<Shard> shards_;
+  std::unique_ptr<ThreadPool> pool_;
   std::vector<Index> order_;
 };
 

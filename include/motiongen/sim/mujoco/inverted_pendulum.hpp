@@ -42,6 +42,11 @@ inline constexpr std::string_view kInvertedPendulumMjcf = R"mjcf(<mujoco model="
   <compiler angle="radian" autolimits="true" inertiafromgeom="true"/>
   <!-- [xml]: 0.02 s step, RK4, gravity -9.81 m/s^2 along z. -->
   <option timestep="0.02" integrator="RK4" gravity="0 0 -9.81"/>
+  <!-- Not Gymnasium's: memory sizes only. MuJoCo 2.2.2's defaults (njmax 500, nconmax 100) give a
+       10 MB stack that mj_resetData clears at every reset (21 % of PPO's time on this task, measured);
+       this model has no contacts (contype 0) and at most 2 constraint rows (the two joint limits).
+       The physics is unchanged; an overflow would be reported (environment.hpp). -->
+  <size njmax="8" nconmax="4" nstack="2000"/>
   <default>
     <!-- [xml]: joint damping 1, no armature; geoms never collide (contype 0). -->
     <joint damping="1" armature="0"/>
