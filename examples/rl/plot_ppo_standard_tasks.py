@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import sys
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -22,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 DPI = 130
 SEED_COLOURS = plt.get_cmap("tab10").colors  # one colour per seed, up to ten
-TITLES = {"pendulum": "Pendulum-v1", "inverted_pendulum": "InvertedPendulum-v4 (MuJoCo)"}
+TITLES = {"pendulum": "Pendulum-v1", "inverted_pendulum": "InvertedPendulum-v4 (MuJoCo)", "hopper": "Hopper-v4 (MuJoCo)"}
 
 
 def read_rows(path):
@@ -56,7 +57,7 @@ def main():
         if published is not None:
             ax.axhline(published, color="#777777", ls="--", lw=1.0, label=f"published {published:.0f}")
         source = summary["tasks"][task].get("published_source", "")
-        ax.set_title(f"{TITLES.get(task, task)}\npublished: {source}", fontsize=9)
+        ax.set_title(TITLES.get(task, task) + "\n" + textwrap.fill(f"published: {source}", 64), fontsize=9)
         ax.set_xlabel("environment steps (thousands)")
         ax.set_ylabel("episode return")
         ax.grid(alpha=0.3)

@@ -6,6 +6,9 @@
 //                       after 8M steps).
 //   inverted_pendulum   Gymnasium InvertedPendulum-v4 in MuJoCo (sim/mujoco/inverted_pendulum.hpp),
 //                       when the motiongen::mujoco component is built; the maximum return is 1000.
+//   hopper              Gymnasium Hopper-v4 in MuJoCo (sim/mujoco/hopper.hpp), same condition.
+//                       Published PPO: CleanRL ppo_continuous_action 2382.86 ± 271.74 after 1M
+//                       steps (vwxyzjn/cleanrl docs/benchmark/ppo_continuous_action.md).
 // For each task and seed: training with a progress line, a deterministic evaluation every few
 // epochs on fixed evaluation starts, a final evaluation on 100 episodes, and the policy saved with
 // its normalizer (policy_<task>_seed<k>.bin; reloaded and checked to act identically).
@@ -31,6 +34,7 @@
 #include "motiongen/rl/tasks/pendulum.hpp"
 #include "motiongen/rl/vector_env.hpp"
 #ifdef MOTIONGEN_HAVE_MUJOCO
+#include "motiongen/sim/mujoco/hopper.hpp"
 #include "motiongen/sim/mujoco/inverted_pendulum.hpp"
 #endif
 
@@ -95,6 +99,42 @@ TaskConfig inverted_pendulum_config(const examples::Options& opt) {
   c.eval_episodes = opt.pick(10, 5, 2);
   c.published = 1000.0;
   c.published_source = "SB3 PPO, Hugging Face qgallouedec/ppo-InvertedPendulum-v2-288745441: 1000 +- 0";
+  return c;
+}
+
+// CleanRL's ppo_continuous_action defaults as far as PpoOptions allows (rl-notes.md sec. 1.2):
+// 2048 samples per update (here 8 environments x 256 steps), 32 minibatches of 64, 10 epochs,
+// gamma 0.99, lambda 0.95, clip 0.2, clipped value loss, no entropy bonus, gradient norm 0.5,
+// lr 3e-4 annealed linearly to 0, sigma 1 at the start, observations normalized. CleanRL's value
+// loss weighs vf_coef 0.5 x the squared error; ours weighs ½ · critic_coef, so critic_coef 1.
+// Not CleanRL's: ELU 64-64-64 networks (CleanRL: tanh 64-64), rewards scaled by 0.1 with the
+// value targets normalized (CleanRL: NormalizeReward and a ±10 reward clip), PpoOptions' bounds
+// loss (1e-4). Untuned: the first run reached the published return (README of sim/mujoco).
+TaskConfig hopper_config(const examples::Options& opt) {
+  TaskConfig c;
+  c.name = "hopper";
+  c.envs = 8;
+  c.ppo.horizon = 256;
+  c.ppo.minibatch = 64;
+  c.ppo.mini_epochs = 10;
+  c.ppo.gamma = 0.99;
+  c.ppo.lambda = 0.95;
+  c.ppo.clip = 0.2;
+  c.ppo.learning_rate = 3e-4;
+  c.ppo.adaptive_lr = false;
+  c.anneal_lr = true;
+  c.ppo.entropy_coef = 0.0;
+  c.ppo.critic_coef = 1.0;
+  c.ppo.max_grad_norm = 0.5;
+  c.ppo.hidden = {64, 64, 64};
+  c.ppo.reward_scale = 0.1;
+  c.ppo.init_log_std = 0.0;
+  c.steps = opt.pick(1'000'000L, 200'000L, 4'096L);  // the published figure's budget
+  c.eval_every = opt.pick(50'000L, 20'480L, 2'048L);
+  c.eval_episodes = opt.pick(10, 5, 2);
+  c.published = 2382.86;
+  c.published_source =
+      "CleanRL ppo_continuous_action, 1M steps: 2382.86 +- 271.74 (vwxyzjn/cleanrl docs/benchmark/ppo_continuous_action.md)";
   return c;
 }
 #endif
@@ -190,7 +230,7 @@ int main(int argc, char** argv) {
     const auto opt = examples::parse_options(
         argc, argv, "ppo_standard_tasks",
         "PPO on Gymnasium's Pendulum-v1 (and InvertedPendulum-v4 in MuJoCo when built), against published returns.",
-        {{"tasks", "comma-separated tasks: pendulum, inverted_pendulum", "pendulum,inverted_pendulum"},
+        {{"tasks", "comma-separated tasks: pendulum, inverted_pendulum, hopper", "pendulum,inverted_pendulum"},
          {"seeds", "how many seeds, from --seed on", "3"},
          {"threads", "threads stepping the environments", "2"},
          {"steps", "training steps per task and seed (0: the mode's default)", "0"},
@@ -237,8 +277,19 @@ int main(int argc, char** argv) {
           std::printf("inverted_pendulum: skipped (motiongen::mujoco not built; install libmujoco-dev libqhull-dev)\n");
           break;
 #endif
+        } else if (task == "hopper") {
+#ifdef MOTIONGEN_HAVE_MUJOCO
+          cfg = hopper_config(opt);
+          overrides(cfg);
+          rr = run_task<sim::mujoco::Hopper>(cfg, [] { return sim::mujoco::Hopper(); }, seed, threads, opt.out, curve,
+                                             true);
+#else
+          std::printf("hopper: skipped (motiongen::mujoco not built; install libmujoco-dev libqhull-dev)\n");
+          break;
+#endif
         } else {
-          std::fprintf(stderr, "ppo_standard_tasks: unknown task '%s' (pendulum, inverted_pendulum)\n", task.c_str());
+          std::fprintf(stderr, "ppo_standard_tasks: unknown task '%s' (pendulum, inverted_pendulum, hopper)\n",
+                       task.c_str());
           return 2;
         }
         std::printf("%s seed %llu: mean return %.2f over 100 deterministic episodes (published %.1f: %s); %ld steps in "
