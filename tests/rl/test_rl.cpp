@@ -322,16 +322,18 @@ TEST(Ppo, LearnsAOneStepBanditTowardsItsBestAction) {
   EXPECT_NEAR(ppo.values(Eigen::MatrixXd::Ones(1, 1))[0], 0.0, 0.05);
 }
 
+// In double, as every test here: one scalar type keeps this file's compile time down (the float
+// networks run in examples/rl's smoke run, which also reloads its saved float policies).
 TEST(Policy, SavedAndLoadedPolicyActsIdentically) {
   VectorEnv<Pendulum> venv(std::vector<Pendulum>(4), 2, 1);
   PpoOptions o = small_ppo();
-  Ppo<float> ppo(3, 1, venv.action_low(), venv.action_high(), o, 2);
+  Ppo<double> ppo(3, 1, venv.action_low(), venv.action_high(), o, 2);
   for (int e = 0; e < 3; ++e) ppo.train_epoch(venv);
   const auto dir = std::filesystem::temp_directory_path() / "motiongen_test_rl";
   std::filesystem::create_directories(dir);
   const std::string file = (dir / "policy.bin").string();
   save_policy(file, ppo.policy());
-  GaussianPolicy<float> loaded(3, 1, o.hidden, 0.0, venv.action_low(), venv.action_high());
+  GaussianPolicy<double> loaded(3, 1, o.hidden, 0.0, venv.action_low(), venv.action_high());
   load_policy(file, loaded);
   EXPECT_TRUE(loaded.actor().params() == ppo.policy().actor().params());
   EXPECT_TRUE(loaded.observation_stats().mean() == ppo.policy().observation_stats().mean());
@@ -351,7 +353,7 @@ TEST(Policy, SavedAndLoadedPolicyActsIdentically) {
     EXPECT_EQ(guard.count(), 0u);
   }
   // Errors: another shape, a flipped byte, a truncated file, another file type; the policy is kept.
-  GaussianPolicy<float> other(3, 1, HiddenSizes{16, 16, 4}, 0.0, venv.action_low(), venv.action_high());
+  GaussianPolicy<double> other(3, 1, HiddenSizes{16, 16, 4}, 0.0, venv.action_low(), venv.action_high());
   EXPECT_THAT(error_of([&] { load_policy(file, other); }), HasSubstr("actor mismatch"));
   std::vector<char> bytes;
   {
@@ -365,7 +367,7 @@ TEST(Policy, SavedAndLoadedPolicyActsIdentically) {
   std::vector<char> flipped = bytes;
   flipped[flipped.size() / 2] ^= 0x10;
   write(flipped);
-  const Eigen::VectorXf before = loaded.actor().params();
+  const Eigen::VectorXd before = loaded.actor().params();
   EXPECT_THAT(error_of([&] { load_policy(file, loaded); }), HasSubstr("checksum"));
   EXPECT_TRUE(loaded.actor().params() == before);
   write(std::vector<char>(bytes.begin(), bytes.begin() + 40));
