@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "error_message.hpp"
 #include "motiongen/rl/environment.hpp"
 #include "motiongen/rl/gae.hpp"
 #include "motiongen/rl/gaussian.hpp"
@@ -23,16 +24,6 @@ namespace motiongen::rl {
 namespace {
 
 using ::testing::HasSubstr;
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(RunningMeanStd, BatchMergesEqualTheWholeStream) {
   Rng rng(3);
@@ -55,8 +46,8 @@ TEST(RunningMeanStd, BatchMergesEqualTheWholeStream) {
   EXPECT_NEAR(z(0, 0), 1.0 / std::sqrt(2.0 / 3.0 + 1e-5), 1e-12);
   EXPECT_EQ(z(0, 1), 5.0);  // clamped to the clip
   EXPECT_NEAR(h.denormalize(h.normalize_one(7.5)), 7.5, 1e-12);
-  EXPECT_THAT(error_of([&] { h.update(Eigen::RowVector2d(1, std::nan(""))); }), HasSubstr("non-finite"));
-  EXPECT_THAT(error_of([&] { h.update(Eigen::MatrixXd(2, 3)); }), HasSubstr("rows"));
+  EXPECT_THAT(test::error_message([&] { h.update(Eigen::RowVector2d(1, std::nan(""))); }), HasSubstr("non-finite"));
+  EXPECT_THAT(test::error_message([&] { h.update(Eigen::MatrixXd(2, 3)); }), HasSubstr("rows"));
 }
 
 TEST(Gaussian, LogProbEntropyKlAgainstHandValuesAndGradientsAgainstFiniteDifferences) {
@@ -110,8 +101,8 @@ TEST(Gae, MatchesHandComputedAdvantagesWithTerminationAndTruncation) {
   EXPECT_NEAR((ret - adv - v).cwiseAbs().maxCoeff(), 0.0, 1e-14);
   BoolMatrix bad = term;
   bad(2, 1) = true;  // terminated but not done
-  EXPECT_THAT(error_of([&] { compute_gae(r, v, nv, bad, done, g, l, adv, ret); }), HasSubstr("terminated but not done"));
-  EXPECT_THAT(error_of([&] { compute_gae(r, v, nv, term, done, 1.5, l, adv, ret); }), HasSubstr("gamma"));
+  EXPECT_THAT(test::error_message([&] { compute_gae(r, v, nv, bad, done, g, l, adv, ret); }), HasSubstr("terminated but not done"));
+  EXPECT_THAT(test::error_message([&] { compute_gae(r, v, nv, term, done, 1.5, l, adv, ret); }), HasSubstr("gamma"));
 }
 
 TEST(PpoLosses, ClippedSurrogateAndValueLossAgainstHandValuesAndFiniteDifferences) {
@@ -182,15 +173,15 @@ TEST(Pendulum, OneStepMatchesGymnasiumsEquationsAndTruncatesAt200) {
   EXPECT_EQ(steps, 200);
   EXPECT_TRUE(r.truncated);
   EXPECT_FALSE(r.terminated);
-  EXPECT_THAT(error_of([&] { env.step(Eigen::VectorXd::Zero(1), r); }), HasSubstr("call reset"));
+  EXPECT_THAT(test::error_message([&] { env.step(Eigen::VectorXd::Zero(1), r); }), HasSubstr("call reset"));
   Rng rng(1);
   env.reset(rng, obs);
   EXPECT_LE(std::abs(obs[2]), 1.0);
-  EXPECT_THAT(error_of([&] { env.step(Eigen::VectorXd::Constant(1, 2.5), r); }), HasSubstr("outside its bounds"));
-  EXPECT_THAT(error_of([&] { env.step(Eigen::VectorXd::Constant(1, std::nan("")), r); }), HasSubstr("not finite"));
-  EXPECT_THAT(error_of([&] { env.step(Eigen::VectorXd::Zero(2), r); }), HasSubstr("2 entries"));
+  EXPECT_THAT(test::error_message([&] { env.step(Eigen::VectorXd::Constant(1, 2.5), r); }), HasSubstr("outside its bounds"));
+  EXPECT_THAT(test::error_message([&] { env.step(Eigen::VectorXd::Constant(1, std::nan("")), r); }), HasSubstr("not finite"));
+  EXPECT_THAT(test::error_message([&] { env.step(Eigen::VectorXd::Zero(2), r); }), HasSubstr("2 entries"));
   StepResult wrong(2);
-  EXPECT_THAT(error_of([&] { env.step(Eigen::VectorXd::Zero(1), wrong); }), HasSubstr("StepResult::observation"));
+  EXPECT_THAT(test::error_message([&] { env.step(Eigen::VectorXd::Zero(1), wrong); }), HasSubstr("StepResult::observation"));
 }
 
 // Runs `steps` vectorized steps with actions from a fixed stream and records everything.
@@ -232,10 +223,10 @@ TEST(VectorEnv, SameSeedGivesTheSameEpisodesWhateverTheThreadCountAndResetsAutom
   }
   // Environments draw their resets from their own streams: environment 1 differs from 0.
   EXPECT_NE(venv.observations().col(0), venv.observations().col(1));
-  EXPECT_THAT(error_of([&] { venv.step(Eigen::MatrixXd::Zero(1, 2)); }), HasSubstr("expected 1x3"));
+  EXPECT_THAT(test::error_message([&] { venv.step(Eigen::MatrixXd::Zero(1, 2)); }), HasSubstr("expected 1x3"));
   VectorEnv<Pendulum> fresh(std::vector<Pendulum>(2), 5, 1);
-  EXPECT_THAT(error_of([&] { fresh.step(Eigen::MatrixXd::Zero(1, 2)); }), HasSubstr("reset() first"));
-  EXPECT_THAT(error_of([] { VectorEnv<Pendulum>(std::vector<Pendulum>{}, 1, 1); }), HasSubstr("at least one"));
+  EXPECT_THAT(test::error_message([&] { fresh.step(Eigen::MatrixXd::Zero(1, 2)); }), HasSubstr("reset() first"));
+  EXPECT_THAT(test::error_message([] { VectorEnv<Pendulum>(std::vector<Pendulum>{}, 1, 1); }), HasSubstr("at least one"));
 }
 
 TEST(VectorEnv, StepAllocatesNothing) {
@@ -285,7 +276,7 @@ TEST(Ppo, DeterministicForASeedWhateverTheThreadCount) {
   PpoOptions bad = small_ppo();
   bad.minibatch = 48;
   Ppo<double> odd(3, 1, venv.action_low(), venv.action_high(), bad, 1);
-  EXPECT_THAT(error_of([&] { odd.train_epoch(venv); }), HasSubstr("not a multiple of the minibatch"));
+  EXPECT_THAT(test::error_message([&] { odd.train_epoch(venv); }), HasSubstr("not a multiple of the minibatch"));
 }
 
 TEST(Ppo, LearnsAOneStepBanditTowardsItsBestAction) {
@@ -354,7 +345,7 @@ TEST(Policy, SavedAndLoadedPolicyActsIdentically) {
   }
   // Errors: another shape, a flipped byte, a truncated file, another file type; the policy is kept.
   GaussianPolicy<double> other(3, 1, HiddenSizes{16, 16, 4}, 0.0, venv.action_low(), venv.action_high());
-  EXPECT_THAT(error_of([&] { load_policy(file, other); }), HasSubstr("actor mismatch"));
+  EXPECT_THAT(test::error_message([&] { load_policy(file, other); }), HasSubstr("actor mismatch"));
   std::vector<char> bytes;
   {
     std::ifstream f(file, std::ios::binary);
@@ -368,13 +359,13 @@ TEST(Policy, SavedAndLoadedPolicyActsIdentically) {
   flipped[flipped.size() / 2] ^= 0x10;
   write(flipped);
   const Eigen::VectorXd before = loaded.actor().params();
-  EXPECT_THAT(error_of([&] { load_policy(file, loaded); }), HasSubstr("checksum"));
+  EXPECT_THAT(test::error_message([&] { load_policy(file, loaded); }), HasSubstr("checksum"));
   EXPECT_TRUE(loaded.actor().params() == before);
   write(std::vector<char>(bytes.begin(), bytes.begin() + 40));
-  EXPECT_THAT(error_of([&] { load_policy(file, loaded); }), HasSubstr(file));
+  EXPECT_THAT(test::error_message([&] { load_policy(file, loaded); }), HasSubstr(file));
   write(std::vector<char>{'h', 'e', 'l', 'l', 'o', 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
-  EXPECT_THAT(error_of([&] { load_policy(file, loaded); }), HasSubstr("not a motiongen policy file"));
-  EXPECT_THAT(error_of([&] { load_policy((dir / "missing.bin").string(), loaded); }), HasSubstr("cannot open"));
+  EXPECT_THAT(test::error_message([&] { load_policy(file, loaded); }), HasSubstr("not a motiongen policy file"));
+  EXPECT_THAT(test::error_message([&] { load_policy((dir / "missing.bin").string(), loaded); }), HasSubstr("cannot open"));
   std::filesystem::remove_all(dir);
 }
 
