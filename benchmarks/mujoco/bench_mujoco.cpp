@@ -10,6 +10,13 @@
 //                               environment, then 5 mini-epochs of minibatch 256, 64-64-64 ELU
 //                               networks in float); items/s = environment steps per second,
 //                               collection, policy inference and the update included
+//   BM_RawMjStepHopper          mj_step on Gymnasium's Hopper-v4 model (contacts) with a fixed ctrl,
+//                               reset (mj_resetData, U(±5e-3) noise, mj_forward) when it falls
+//                               (z < 0.7 or |angle| > 0.2) or after 4,000 steps
+//   BM_PpoHopper/threads        PPO end to end on 8 Hopper environments (the example's Hopper
+//                               configuration: 256 steps per environment, 10 mini-epochs of
+//                               minibatch 64, 64-64-64 ELU networks in float); 4 physics steps per
+//                               environment step
 // The bridge's cost per physics step is 1 − 2 · (env items/s) / (raw items/s), from one run; PPO's
 // end-to-end rate against the raw rate is 2 · (PPO items/s) / (raw items/s).
 #include <benchmark/benchmark.h>
@@ -20,11 +27,13 @@
 
 #include "motiongen/rl/ppo.hpp"
 #include "motiongen/rl/vector_env.hpp"
+#include "motiongen/sim/mujoco/hopper.hpp"
 #include "motiongen/sim/mujoco/inverted_pendulum.hpp"
 
 namespace {
 
 using namespace motiongen;
+using motiongen::sim::mujoco::Hopper;
 using motiongen::sim::mujoco::InvertedPendulum;
 
 constexpr double kAction = 0.1;  // a fixed push: the pole falls within a few dozen steps
@@ -105,6 +114,66 @@ void BM_PpoInvertedPendulum(benchmark::State& state) {
   state.counters["collect_share"] = collect / (collect + update);
 }
 BENCHMARK(BM_PpoInvertedPendulum)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_RawMjStepHopper(benchmark::State& state) {
+  const auto model = Hopper::make_model();
+  sim::mujoco::Data data(*model);
+  const mjModel* m = model->get();
+  mjData* d = data.get();
+  Rng rng(1);
+  auto reset = [&] {
+    mj_resetData(m, d);
+    for (int i = 0; i < 6; ++i) d->qpos[i] += rng.uniform(-Hopper::kResetNoise, Hopper::kResetNoise);
+    for (int i = 0; i < 6; ++i) d->qvel[i] += rng.uniform(-Hopper::kResetNoise, Hopper::kResetNoise);
+    mj_forward(m, d);
+  };
+  reset();
+  long long resets = 0, since_reset = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < 3; ++i) d->ctrl[i] = kAction;
+    mj_step(m, d);
+    if (d->qpos[1] < Hopper::kHealthyZMin || std::abs(d->qpos[2]) > Hopper::kHealthyAngle || ++since_reset >= 4000) {
+      reset();
+      ++resets;
+      since_reset = 0;
+    }
+    benchmark::DoNotOptimize(d->qpos);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["resets"] = static_cast<double>(resets);
+}
+BENCHMARK(BM_RawMjStepHopper);
+
+void BM_PpoHopper(benchmark::State& state) {
+  rl::PpoOptions o;
+  o.horizon = 256;
+  o.minibatch = 64;
+  o.mini_epochs = 10;
+  o.gamma = 0.99;
+  o.adaptive_lr = false;
+  o.learning_rate = 3e-4;
+  o.critic_coef = 1.0;
+  o.max_grad_norm = 0.5;
+  o.hidden = {64, 64, 64};
+  o.reward_scale = 0.1;
+  const auto model = Hopper::make_model();
+  std::vector<Hopper> envs;
+  for (int k = 0; k < 8; ++k) envs.emplace_back(model);
+  o.threads = static_cast<int>(state.range(0));
+  rl::VectorEnv<Hopper> venv(std::move(envs), 1, static_cast<int>(state.range(0)));
+  rl::Ppo<float> ppo(11, 3, venv.action_low(), venv.action_high(), o, 1);
+  ppo.train_epoch(venv);
+  double collect = 0, update = 0;
+  for (auto _ : state) {
+    const auto st = ppo.train_epoch(venv);
+    collect += st.collect_seconds;
+    update += st.update_seconds;
+  }
+  state.SetItemsProcessed(state.iterations() * 8 * 256);
+  state.counters["collect_share"] = collect / (collect + update);
+  state.counters["physics_steps_per_item"] = Hopper::kFrameSkip;
+}
+BENCHMARK(BM_PpoHopper)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

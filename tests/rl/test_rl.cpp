@@ -151,6 +151,48 @@ TEST(PpoLosses, ClippedSurrogateAndValueLossAgainstHandValuesAndFiniteDifference
   }
 }
 
+// The assembly of one sample's terms (surrogate through log π, bounds loss, entropy, clipped
+// critic) into the gradient with respect to the network outputs μ, ℓ and v, which the networks'
+// own (finite-difference-tested) backward passes then carry to the parameters.
+TEST(PpoLosses, SampleLossGradientWithRespectToTheNetworkOutputsAgainstFiniteDifferences) {
+  PpoOptions opt;
+  opt.entropy_coef = 0.01;
+  opt.bounds_loss_coef = 0.3;  // large enough to matter against the FD tolerance
+  opt.critic_coef = 4.0;
+  const Eigen::Vector3d a(0.3, -1.4, 0.9);
+  const Eigen::Vector3d ls(-0.2, 0.1, -0.5);
+  const double v_old = 0.4, ret = 1.1, w = 1.0 / 64;
+  int clipped = 0, unclipped = 0;
+  // μ inside and outside the ±1.1 bounds; advantages of both signs; v inside and beyond the clip.
+  for (const Eigen::Vector3d& mu : {Eigen::Vector3d(0.2, -1.3, 0.8), Eigen::Vector3d(1.4, -0.9, 0.7)})
+    for (double adv : {0.8, -1.2})
+      for (double logp_shift : {0.05, -0.6, 0.7})
+        for (double v : {0.45, 0.9}) {
+          const double logp_old = gaussian::log_prob(a, mu, ls) - logp_shift;
+          Eigen::Vector3d dmu = Eigen::Vector3d::Zero(), dls = Eigen::Vector3d::Zero();
+          double dv = 0.0;
+          const auto l = ppo_sample_loss(opt, a, mu, ls, logp_old, adv, v, v_old, ret, w, dmu, dls, dv);
+          (l.clipped ? clipped : unclipped) += 1;
+          auto total = [&](const Eigen::Vector3d& m, const Eigen::Vector3d& s, double vv) {
+            Eigen::Vector3d g1 = Eigen::Vector3d::Zero(), g2 = Eigen::Vector3d::Zero();
+            double g3 = 0.0;
+            return ppo_sample_loss(opt, a, m, s, logp_old, adv, vv, v_old, ret, w, g1, g2, g3).total;
+          };
+          const double h = 1e-6;
+          for (int i = 0; i < 3; ++i) {
+            Eigen::Vector3d e = Eigen::Vector3d::Zero();
+            e[i] = h;
+            EXPECT_NEAR(dmu[i], (total(mu + e, ls, v) - total(mu - e, ls, v)) / (2 * h), 1e-8) << "mu " << i;
+            EXPECT_NEAR(dls[i], (total(mu, ls + e, v) - total(mu, ls - e, v)) / (2 * h), 1e-8) << "ls " << i;
+          }
+          EXPECT_NEAR(dv, (total(mu, ls, v + h) - total(mu, ls, v - h)) / (2 * h), 1e-8);
+          // The unweighted parts for the logs.
+          EXPECT_NEAR(l.critic, value_loss(v, v_old, ret, opt.clip, true).loss, 1e-15);
+        }
+  EXPECT_GT(clipped, 0);  // both branches of the surrogate were exercised
+  EXPECT_GT(unclipped, 0);
+}
+
 TEST(Pendulum, OneStepMatchesGymnasiumsEquationsAndTruncatesAt200) {
   Pendulum env;
   Eigen::Vector3d obs;

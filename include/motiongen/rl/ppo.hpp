@@ -106,6 +106,47 @@ inline ValueTerm value_loss(double v, double v_old, double target, double eps, b
   return {l1, 2.0 * (v - target)};
 }
 
+/// One sample's whole PPO loss as a function of the networks' outputs for it: the mean μ and
+/// log-std ℓ of the policy and the critic's value v (normalized units), weighted by `weight` (1/M
+/// of a minibatch of M):
+///   weight · (surrogate(log π(a | μ, ℓ) − log π_old, A) + c_b Σ (max(μ − 1.1, 0)² + min(μ + 1.1, 0)²)
+///             − c_H H(ℓ) + ½ c_V value_loss(v, v_old, R))
+/// (rl_games' a_loss, bounds loss, entropy and critic loss). Adds its gradient into d_mu, d_ls and
+/// d_v; returns the weighted total and, unweighted, the surrogate and critic terms for the logs.
+struct SampleLoss {
+  double total = 0, surrogate = 0, critic = 0;
+  bool clipped = false;
+};
+template <class Act, class Mu, class Ls, class DM, class DL>
+SampleLoss ppo_sample_loss(const PpoOptions& opt, const Eigen::MatrixBase<Act>& action, const Eigen::MatrixBase<Mu>& mu,
+                           const Eigen::MatrixBase<Ls>& log_std, double logp_old, double advantage, double v,
+                           double v_old, double ret, double weight, Eigen::MatrixBase<DM> const& d_mu_const,
+                           Eigen::MatrixBase<DL> const& d_ls_const, double& d_v) {
+  auto& d_mu = const_cast<Eigen::MatrixBase<DM>&>(d_mu_const);
+  auto& d_ls = const_cast<Eigen::MatrixBase<DL>&>(d_ls_const);
+  using S = typename DM::Scalar;
+  SampleLoss out;
+  const double ratio = std::exp(gaussian::log_prob(action, mu, log_std) - logp_old);
+  const SurrogateTerm sur = clipped_surrogate(ratio, advantage, opt.clip);
+  out.surrogate = sur.loss;
+  out.clipped = sur.clipped;
+  if (!sur.clipped) gaussian::add_log_prob_grad(action, mu, log_std, sur.dloss_dlogp * weight, d_mu, d_ls);
+  double bounds = 0.0;
+  for (Index i = 0; i < mu.size(); ++i) {
+    const double m = static_cast<double>(mu[i]);
+    const double hi = std::max(m - 1.1, 0.0), lo = std::min(m + 1.1, 0.0);
+    bounds += hi * hi + lo * lo;
+    d_mu[i] += static_cast<S>(opt.bounds_loss_coef * 2.0 * (hi + lo) * weight);
+    d_ls[i] -= static_cast<S>(opt.entropy_coef * weight);
+  }
+  const ValueTerm vt = value_loss(v, v_old, ret, opt.clip, opt.clip_value);
+  out.critic = vt.loss;
+  d_v += 0.5 * opt.critic_coef * vt.dloss_dv * weight;
+  out.total = weight * (sur.loss + opt.bounds_loss_coef * bounds - opt.entropy_coef * gaussian::entropy(log_std) +
+                        0.5 * opt.critic_coef * vt.loss);
+  return out;
+}
+
 template <class S = float>
 class Ppo {
  public:
@@ -410,7 +451,7 @@ class Ppo {
   // minibatch, so that the shards' sum is the minibatch's gradient.
   void shard_gradient(Shard& sh, Index b0) {
     const Index A = policy_.action_size(), n = sh.count;
-    const double eps = opt_.clip, inv_m = 1.0 / static_cast<double>(opt_.minibatch);
+    const double inv_m = 1.0 / static_cast<double>(opt_.minibatch);
     const auto& actor = policy_.actor();
     sh.actor_grad.setZero();
     sh.critic_grad.setZero();
@@ -423,24 +464,15 @@ class Ppo {
     for (Index j = 0; j < n; ++j) {
       const Index c = order_[static_cast<std::size_t>(b0 + sh.begin + j)];
       sh.mu = sh.y.col(j).head(A).template cast<double>();
-      const double logp = gaussian::log_prob(act_.col(c), sh.mu, sh.ls);
-      const double ratio = std::exp(logp - logp_[c]);
-      const SurrogateTerm sur = clipped_surrogate(ratio, adv_flat_[c], eps);
-      sh.actor_loss += sur.loss;
-      if (sur.clipped) sh.clipped += 1;
-      else gaussian::add_log_prob_grad(act_.col(c), sh.mu, sh.ls, sur.dloss_dlogp * inv_m, sh.dy.col(j).head(A),
-                                       sh.dy.col(j).tail(A));
-      for (Index i = 0; i < A; ++i) {
-        const double m = sh.mu[i];
-        const double g = 2.0 * std::max(m - 1.1, 0.0) + 2.0 * std::min(m + 1.1, 0.0);
-        sh.dy(i, j) += static_cast<S>(opt_.bounds_loss_coef * g * inv_m);
-        sh.dy(A + i, j) -= static_cast<S>(opt_.entropy_coef * inv_m);
-      }
+      double dv = 0.0;
+      const SampleLoss l = ppo_sample_loss(opt_, act_.col(c), sh.mu, sh.ls, logp_[c], adv_flat_[c],
+                                           static_cast<double>(sh.v(0, j)), vold_flat_[c], ret_flat_[c], inv_m,
+                                           sh.dy.col(j).head(A), sh.dy.col(j).tail(A), dv);
+      sh.dv(0, j) = static_cast<S>(dv);
+      sh.actor_loss += l.surrogate;
+      sh.critic_loss += l.critic;
+      if (l.clipped) sh.clipped += 1;
       sh.kl += gaussian::kl(mu_.col(c), log_std_old_, sh.mu, sh.ls);
-      // Critic, in normalized value units.
-      const ValueTerm vt = value_loss(static_cast<double>(sh.v(0, j)), vold_flat_[c], ret_flat_[c], eps, opt_.clip_value);
-      sh.critic_loss += vt.loss;
-      sh.dv(0, j) = static_cast<S>(0.5 * opt_.critic_coef * vt.dloss_dv * inv_m);
     }
     actor.layer().backward(actor.params(), *sh.actor_ws, sh.dy, nn::no_input_grad<S>(), 0, sh.actor_grad);
     critic_.layer().backward(critic_.params(), *sh.critic_ws, sh.dv, nn::no_input_grad<S>(), 0, sh.critic_grad);
