@@ -16,6 +16,12 @@ option(MOTIONGEN_BUILD_EXAMPLES "Build the example binaries" ${MOTIONGEN_TOP_LEV
 option(MOTIONGEN_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${MOTIONGEN_TOP_LEVEL})
 option(MOTIONGEN_NATIVE "Add -march=native to project targets (never to the exported interface)" ON)
 option(MOTIONGEN_SANITIZE "Build project targets with ASan + UBSan" OFF)
+# Unity builds of the test executables: a module's test files compiled in batches of
+# MOTIONGEN_UNITY_TEST_BATCH, so that the templates they share are instantiated (and, under the
+# sanitizers, instrumented) once per batch instead of once per file. CI's sanitizer build turns it
+# on; its Release build keeps it off, so every test file is also checked to compile on its own.
+option(MOTIONGEN_UNITY_TESTS "Compile each test executable's files in unity batches" OFF)
+set(MOTIONGEN_UNITY_TEST_BATCH 4 CACHE STRING "Test files per unity batch (with MOTIONGEN_UNITY_TESTS)")
 option(MOTIONGEN_INSTALL "Generate install rules" ${MOTIONGEN_TOP_LEVEL})
 option(MOTIONGEN_WITH_URDF "Fail if urdfdom (component motiongen::urdf) is missing" OFF)
 option(MOTIONGEN_WITH_FCL "Fail if FCL or libccd (component motiongen::fcl) is missing" OFF)

@@ -23,6 +23,9 @@ function(_motiongen_test_executable TARGET MODULE LABEL)
   target_include_directories(${TARGET} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${TARGET} PRIVATE
     MOTIONGEN_TEST_DATA_DIR="${MOTIONGEN_TEST_DATA_DIR}" MOTIONGEN_MODELS_DIR="${MOTIONGEN_MODELS_DIR}")
+  if(MOTIONGEN_UNITY_TESTS)
+    set_target_properties(${TARGET} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${MOTIONGEN_UNITY_TEST_BATCH})
+  endif()
   gtest_discover_tests(${TARGET} TEST_PREFIX "${MODULE}." PROPERTIES LABELS ${LABEL}
                        DISCOVERY_TIMEOUT 120)
   motiongen_register_target(tests ${TARGET})

@@ -1,6 +1,7 @@
 // trajectory.hpp (validation, interpolation, finite differences, resampling, time
 // parameterization) and filters.hpp (Savitzky-Golay, Butterworth low-pass).
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,6 @@ using ::testing::HasSubstr;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-constexpr double kPi = EIGEN_PI;
 
 using test::error_message;
 
@@ -185,7 +185,7 @@ TEST(JointTrajectory, FiniteDifferencesConvergeAtSecondOrder) {
     VectorXd t(n), q(n);
     for (Index k = 0; k < n; ++k) {
       const double x = static_cast<double>(k) / static_cast<double>(n - 1);
-      t(k) = x + 0.1 * std::sin(kPi * x);
+      t(k) = x + 0.1 * std::sin(std::numbers::pi * x);
       q(k) = std::exp(t(k));
     }
     JointTrajectory traj(t, q.transpose());
@@ -497,8 +497,8 @@ double fitted_amplitude(const std::vector<double>& y, std::size_t first, double 
   VectorXd b(A.rows());
   for (Index i = 0; i < A.rows(); ++i) {
     const double t = static_cast<double>(first + static_cast<std::size_t>(i)) / fs;
-    A(i, 0) = std::sin(2 * kPi * f * t);
-    A(i, 1) = std::cos(2 * kPi * f * t);
+    A(i, 0) = std::sin(2 * std::numbers::pi * f * t);
+    A(i, 1) = std::cos(2 * std::numbers::pi * f * t);
     b(i) = y[first + static_cast<std::size_t>(i)];
   }
   const Eigen::Vector2d c = A.colPivHouseholderQr().solve(b);
@@ -525,10 +525,10 @@ TEST(ButterworthLowPass, GainMatchesTheDesignIncludingMinus3dBAtCutoff) {
     std::vector<double> y;
     VectorXd x(1);
     for (int i = 0; i < 4000; ++i) {
-      x(0) = std::sin(2 * kPi * f * i / fs);
+      x(0) = std::sin(2 * std::numbers::pi * f * i / fs);
       y.push_back(lp.filter(x)(0));
     }
-    const double ratio = std::tan(kPi * f / fs) / std::tan(kPi * fc / fs);
+    const double ratio = std::tan(std::numbers::pi * f / fs) / std::tan(std::numbers::pi * fc / fs);
     const double expected = 1.0 / std::sqrt(1.0 + std::pow(ratio, 4));
     EXPECT_NEAR(fitted_amplitude(y, 1000, f, fs), expected, 1e-9);
     if (f == fc) {

@@ -18,13 +18,12 @@ using ::testing::HasSubstr;
 
 namespace {
 
-const std::string kVendor = std::string(MOTIONGEN_TEST_DATA_DIR) + "/vendor_robot/urdf/vendor_arm.urdf";
 
 std::vector<std::pair<std::string, Model<double>>> cast_models() {
   std::vector<std::pair<std::string, Model<double>>> out;
   out.emplace_back("baxter", load_urdf_file(std::string(MOTIONGEN_MODELS_DIR) + "/baxter/baxter.urdf"));
   out.emplace_back("centauro", load_urdf_file(std::string(MOTIONGEN_MODELS_DIR) + "/centauro/centauro.urdf"));
-  out.emplace_back("vendor", load_urdf_file(kVendor, UrdfOptions{{MOTIONGEN_TEST_DATA_DIR}}));
+  out.emplace_back("vendor", load_urdf_file(test::kVendorArmUrdf, UrdfOptions{{MOTIONGEN_TEST_DATA_DIR}}));
   out.emplace_back("tree", test::branching_tree());
   return out;
 }

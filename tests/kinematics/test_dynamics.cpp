@@ -26,7 +26,6 @@ using ::testing::HasSubstr;
 namespace {
 
 const std::string kBaxter = std::string(MOTIONGEN_MODELS_DIR) + "/baxter/baxter.urdf";
-const std::string kVendor = std::string(MOTIONGEN_TEST_DATA_DIR) + "/vendor_robot/urdf/vendor_arm.urdf";
 
 Eigen::VectorXd random_in_limits(const Model<double>& m, Rng& rng) {
   Eigen::VectorXd q(m.nq());
@@ -112,7 +111,7 @@ INSTANTIATE_TEST_SUITE_P(Arms, RneaVsKdl,
 std::vector<std::pair<std::string, Model<double>>> dynamics_models() {
   std::vector<std::pair<std::string, Model<double>>> out;
   out.emplace_back("baxter", baxter_with_armature(true));
-  ModelBuilder<double> vb(load_urdf_file(kVendor));
+  ModelBuilder<double> vb(load_urdf_file(test::kVendorArmUrdf));
   vb.set_armature("joint1", 0.02).set_armature("joint5", 0.01).set_armature("finger_left_joint", 0.005);
   out.emplace_back("vendor", vb.build());
   out.emplace_back("tree", test::branching_tree());
@@ -452,7 +451,7 @@ TEST(Dynamics, DoesNotAllocate) {
 }
 
 TEST(Dynamics, BadInputIsAnError) {
-  const Model<double> vendor = load_urdf_file(kVendor);
+  const Model<double> vendor = load_urdf_file(test::kVendorArmUrdf);
   Data<double> data(vendor);
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(vendor.nq());
   Eigen::VectorXd out(vendor.nq());

@@ -3,10 +3,14 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 
 #include "motiongen/kinematics/model_builder.hpp"
 
 namespace motiongen::test {
+
+/// A third-party-style URDF package (tests/data/vendor_robot): package:// meshes, its own folder layout.
+inline const std::string kVendorArmUrdf = std::string(MOTIONGEN_TEST_DATA_DIR) + "/vendor_robot/urdf/vendor_arm.urdf";
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll), URDF's rpy, written here independently of core/so3.hpp.
 inline Matrix3<double> rpy(double r, double p, double y) {
