@@ -10,7 +10,9 @@
 //                               environment, then 5 mini-epochs of minibatch 256, 64-64-64 ELU
 //                               networks in float); items/s = environment steps per second,
 //                               collection, policy inference and the update included
-//   BM_RawMjStepHopper          mj_step on Gymnasium's Hopper-v4 model (contacts) with a fixed ctrl,
+//   BM_RawMjStepHopper          mj_step on Gymnasium's Hopper-v4 model (contacts) with ctrl drawn
+//                               from U(−1, 1) at every step (as a fresh policy's σ = 1 actions;
+//                               with contacts the step's cost depends on the states visited),
 //                               reset (mj_resetData, U(±5e-3) noise, mj_forward) when it falls
 //                               (z < 0.7 or |angle| > 0.2) or after 4,000 steps
 //   BM_PpoHopper/threads        PPO end to end on 8 Hopper environments (the example's Hopper
@@ -130,7 +132,7 @@ void BM_RawMjStepHopper(benchmark::State& state) {
   reset();
   long long resets = 0, since_reset = 0;
   for (auto _ : state) {
-    for (int i = 0; i < 3; ++i) d->ctrl[i] = kAction;
+    for (int i = 0; i < 3; ++i) d->ctrl[i] = rng.uniform(-1.0, 1.0);
     mj_step(m, d);
     if (d->qpos[1] < Hopper::kHealthyZMin || std::abs(d->qpos[2]) > Hopper::kHealthyAngle || ++since_reset >= 4000) {
       reset();
