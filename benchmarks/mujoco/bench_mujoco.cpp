@@ -27,6 +27,7 @@
 
 #include <vector>
 
+#include "common/ppo_epochs.hpp"
 #include "motiongen/rl/ppo.hpp"
 #include "motiongen/rl/vector_env.hpp"
 #include "motiongen/sim/mujoco/hopper.hpp"
@@ -105,15 +106,7 @@ void BM_PpoInvertedPendulum(benchmark::State& state) {
   o.threads = static_cast<int>(state.range(0));
   rl::VectorEnv<InvertedPendulum> venv(std::move(envs), 1, static_cast<int>(state.range(0)));
   rl::Ppo<float> ppo(4, 1, venv.action_low(), venv.action_high(), o, 1);
-  ppo.train_epoch(venv);
-  double collect = 0, update = 0;
-  for (auto _ : state) {
-    const auto st = ppo.train_epoch(venv);
-    collect += st.collect_seconds;
-    update += st.update_seconds;
-  }
-  state.SetItemsProcessed(state.iterations() * 16 * 64);
-  state.counters["collect_share"] = collect / (collect + update);
+  bench::time_ppo_epochs(state, ppo, venv);
 }
 BENCHMARK(BM_PpoInvertedPendulum)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
@@ -164,15 +157,7 @@ void BM_PpoHopper(benchmark::State& state) {
   o.threads = static_cast<int>(state.range(0));
   rl::VectorEnv<Hopper> venv(std::move(envs), 1, static_cast<int>(state.range(0)));
   rl::Ppo<float> ppo(11, 3, venv.action_low(), venv.action_high(), o, 1);
-  ppo.train_epoch(venv);
-  double collect = 0, update = 0;
-  for (auto _ : state) {
-    const auto st = ppo.train_epoch(venv);
-    collect += st.collect_seconds;
-    update += st.update_seconds;
-  }
-  state.SetItemsProcessed(state.iterations() * 8 * 256);
-  state.counters["collect_share"] = collect / (collect + update);
+  bench::time_ppo_epochs(state, ppo, venv);
   state.counters["physics_steps_per_item"] = Hopper::kFrameSkip;
 }
 BENCHMARK(BM_PpoHopper)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

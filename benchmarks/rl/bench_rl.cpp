@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "motiongen/rl/policy.hpp"
+#include "common/ppo_epochs.hpp"
 #include "motiongen/rl/ppo.hpp"
 #include "motiongen/rl/tasks/pendulum.hpp"
 #include "motiongen/rl/vector_env.hpp"
@@ -90,15 +91,7 @@ void BM_PpoEpoch(benchmark::State& state) {
   o.threads = static_cast<int>(state.range(0));
   VectorEnv<SyntheticTask> venv(std::vector<SyntheticTask>(64), 1, 1);
   Ppo<float> ppo(57, 11, venv.action_low(), venv.action_high(), o, 1);
-  ppo.train_epoch(venv);
-  double collect = 0, update = 0;
-  for (auto _ : state) {
-    const auto st = ppo.train_epoch(venv);
-    collect += st.collect_seconds;
-    update += st.update_seconds;
-  }
-  state.SetItemsProcessed(state.iterations() * 64 * 16);
-  state.counters["collect_share"] = collect / (collect + update);
+  bench::time_ppo_epochs(state, ppo, venv);
 }
 BENCHMARK(BM_PpoEpoch)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
@@ -114,9 +107,7 @@ void BM_PpoPendulumEpoch(benchmark::State& state) {
   o.threads = static_cast<int>(state.range(0));
   VectorEnv<Pendulum> venv(std::vector<Pendulum>(32), 1, static_cast<int>(state.range(0)));
   Ppo<float> ppo(3, 1, venv.action_low(), venv.action_high(), o, 1);
-  ppo.train_epoch(venv);
-  for (auto _ : state) benchmark::DoNotOptimize(ppo.train_epoch(venv).kl);
-  state.SetItemsProcessed(state.iterations() * 32 * 64);
+  bench::time_ppo_epochs(state, ppo, venv);
 }
 BENCHMARK(BM_PpoPendulumEpoch)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
