@@ -149,10 +149,22 @@ void BM_EmpsModelIteration(benchmark::State& state) {
 }
 BENCHMARK(BM_EmpsModelIteration)->Unit(benchmark::kMillisecond);
 
+// dynoNet's repository EMPS model (examples/EMPS/EMPS_train.py; sysid_benchmarks --emps-model
+// dynonet --float true) on the 24,841-step record in float32, as dynoNet trains it: G1(1->10, 2, 2,
+// n_k = 1) -> F(10->20->5, tanh) -> G2(5->1, 2, 2) -> cumsum * Ts. benchmarks/nn/time_dynonet.py
+// times dynoNet's own layers on the same shape.
+template <class S>
+void BM_EmpsDynonetIteration(benchmark::State& state) {
+  Network net(Sequential(Lti<S>(1, 10, 2, 2, 1), Linear<S>(10, 20), Tanh<S>(20), Linear<S>(20, 5), Lti<S>(5, 1, 2, 2),
+                         Lti<S>::integrator(1, 1e-3)));
+  record_iterations(state, net, 24841);
+}
+BENCHMARK(BM_EmpsDynonetIteration<float>)->Unit(benchmark::kMillisecond);
+
 // The long single record (issue 12): a Wiener-Hammerstein model G(1 -> 8, n_b = n_a = 3, n_k = 1)
 // -> F(8 -> 16 -> 8, tanh) -> G(8 -> 1, 3, 3) on one 65,000-sample sequence (B = 1), forward +
 // backward: the shape on which dynoNet's PyTorch code took 605 s for 10,000 iterations (60.5 ms
-// per iteration, measured by the issue's author, not here).
+// per iteration, measured by the issue's author; benchmarks/nn/time_dynonet.py times it here).
 // Argument 0: the default lane mapping (time lanes where kAuto picks them); 1: output lanes, the
 // mapping kAuto picked for batch 1 before time lanes existed (the baseline of the same run).
 template <class S>

@@ -15,9 +15,11 @@
 // The data stay outside the repository: --data DIR (or $MOTIONGEN_DATA_DIR); a missing folder
 // exits with code 77 so ctest reports SKIPPED.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -29,6 +31,7 @@
 
 #include "common/cli.hpp"
 #include "common/plot.hpp"
+#include "motiongen/core/parallel.hpp"
 #include "motiongen/nn/loss.hpp"
 #include "motiongen/nn/models.hpp"
 #include "motiongen/nn/network.hpp"
@@ -47,6 +50,7 @@ double g_lr_override = 0.0;  // --lr
 std::string g_emps_model = "paper";  // --emps-model
 std::string g_bw_model = "batched";  // --bw-model
 bool g_float = false;                // --float (dynoNet's EMPS protocol in float32, as dynoNet trains)
+std::string g_init_params;           // --init-params (dynoNet's protocols: start from these parameters)
 using S = double;  // EMPS's 24,841 steps through an integrator: double, as the issue asks
 
 MatrixX<S> row_of(const std::vector<double>& v, std::size_t n = 0) {
@@ -54,6 +58,26 @@ MatrixX<S> row_of(const std::vector<double>& v, std::size_t n = 0) {
   MatrixX<S> m(1, static_cast<Index>(n));
   for (std::size_t k = 0; k < n; ++k) m(0, static_cast<Index>(k)) = v[k];
   return m;
+}
+
+/// Initializes a dynoNet-protocol model from `opt.seed`, or, with --init-params, from the file's
+/// parameter vector (a CSV with one column `value`, in Network::params() order: each block's
+/// parameters in turn, an LTI block's b[o][i][k] then a[o][i][j], a Linear block's W column-major
+/// then b), such as examples/nn/export_dynonet_init.py writes from dynoNet's own random draws.
+template <class Net>
+void init_network(Net& net, std::uint64_t seed) {
+  Rng rng(seed);
+  net.init(rng);
+  if (g_init_params.empty()) return;
+  const fs::path p = g_init_params;
+  const auto& v = sysid::column(sysid::read_csv(p), "value", p);
+  check(static_cast<Index>(v.size()) == net.param_size(), p.string(), ": ", v.size(),
+        " parameters, but the model has ", net.param_size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    check(std::isfinite(v[k]), p.string(), ": parameter ", k, " (data row ", k + 1, ") is not a finite number");
+    net.params()(static_cast<Index>(k)) = static_cast<typename Net::Scalar>(v[k]);
+  }
+  std::printf("  initial parameters from %s (%zu values)\n", p.string().c_str(), v.size());
 }
 
 /// Time-major batch of B consecutive chunks of length T: column t*B + b = sample b*T + t.
@@ -75,35 +99,82 @@ struct Result {
   std::vector<double> loss_history;
 };
 
+int g_shards = 1, g_threads = 1;  // --shards, --threads (data-parallel training of a batch)
+
 /// Trains `net` on (u, y) with shape `s`, the loss excluding the first `skip` steps of each
 /// sequence and normalized by the target's variance; returns losses, one per iteration.
 /// With val_from < T, steps [val_from, T) are a validation window left out of the loss: the
 /// parameters with the best validation loss are kept (early stopping, patience in iterations).
+/// With --shards K > 1 the batch's sequences are cut into K fixed contiguous slices, each with its
+/// own workspace and gradient, run on --threads threads and reduced in slice order: the result
+/// depends on K (the order of the sums), never on the thread count. A single sequence has nothing
+/// to cut (K is then 1).
 template <class Net>
 std::vector<double> train(Net& net, const MatrixX<S>& u, const MatrixX<S>& y, Shape s, Index skip, long iters, double lr,
                           double& seconds, Index val_from = -1, int patience = 200) {
   if (val_from < 0) val_from = s.steps;
   EarlyStopping stop(patience);
   VectorX<S> best = net.params();
-  auto ws = net.make_workspace(s);
-  MatrixX<S> yhat(1, s.cols()), dy(1, s.cols());
   const double var = (y.array() - y.mean()).square().mean();
   const Index n_valid = (val_from - skip) * s.batch;
   if (g_lr_override > 0) lr = g_lr_override;
   Adam<S> adam(net.param_size());
   const VectorX<S> mask = net.trainable_mask();
+  // Slices of the batch: sequences [b0, b0 + nb) as their own time-major (u, y) pair.
+  const int K = static_cast<int>(std::min<Index>(g_shards, s.batch));
+  struct Slice {
+    std::optional<typename Net::Workspace> ws;
+    MatrixX<S> u, y, yhat, dy;
+    VectorX<S> grad;
+    Index nb = 0;
+    double loss = 0.0, val = 0.0;
+  };
+  std::vector<Slice> slices(static_cast<std::size_t>(K));
+  for (int k = 0; k < K; ++k) {
+    auto& sl = slices[static_cast<std::size_t>(k)];
+    const Index b0 = ThreadPool::block_begin(s.batch, K, k);
+    sl.nb = ThreadPool::block_begin(s.batch, K, k + 1) - b0;
+    const Shape sk{s.steps, sl.nb};
+    sl.ws.emplace(net.make_workspace(sk));
+    sl.u.resize(1, sk.cols());
+    sl.y.resize(1, sk.cols());
+    for (Index t = 0; t < s.steps; ++t)
+      for (Index j = 0; j < sl.nb; ++j) {
+        sl.u(0, t * sl.nb + j) = u(0, t * s.batch + b0 + j);
+        sl.y(0, t * sl.nb + j) = y(0, t * s.batch + b0 + j);
+      }
+    sl.yhat.resize(1, sk.cols());
+    sl.dy.resize(1, sk.cols());
+    sl.grad = VectorX<S>::Zero(net.param_size());
+  }
+  ThreadPool pool(std::max(1, std::min(g_threads, K)));
+  // Forward, loss and dL/dy of one slice (the loss normalized by the whole batch's count).
+  auto forward_loss = [&](Slice& sl, const MatrixX<S>& us, const MatrixX<S>& ys) {
+    net.layer().forward(net.params(), us, sl.yhat, *sl.ws);
+    sl.loss = sl.val = 0.0;
+    for (Index j = 0; j < sl.yhat.cols(); ++j) {
+      const Index t = j / sl.nb;
+      const bool in = t >= skip && t < val_from;
+      const double e = sl.yhat(0, j) - ys(0, j);
+      if (t >= val_from) sl.val += e * e;
+      sl.loss += in ? e * e : 0.0;
+      sl.dy(0, j) = in ? 2.0 * e / (var * static_cast<double>(n_valid)) : 0.0;
+    }
+  };
   std::vector<double> hist;
   Stopwatch sw;
   for (long it = 0; it < iters; ++it) {
-    net.forward(u, yhat, ws);
     double loss = 0, val = 0;
-    for (Index j = 0; j < s.cols(); ++j) {
-      const Index t = j / s.batch;
-      const bool in = t >= skip && t < val_from;
-      const double e = yhat(0, j) - y(0, j);
-      if (t >= val_from) val += e * e;
-      loss += in ? e * e : 0.0;
-      dy(0, j) = in ? 2.0 * e / (var * static_cast<double>(n_valid)) : 0.0;
+    if (K == 1) {
+      forward_loss(slices[0], u, y);
+      loss = slices[0].loss;
+      val = slices[0].val;
+    } else {
+      pool.run(K, [&](Index k, int) {
+        auto& sl = slices[static_cast<std::size_t>(k)];
+        forward_loss(sl, sl.u, sl.y);
+      });
+      for (const auto& sl : slices) loss += sl.loss, val += sl.val;  // in slice order
     }
     loss /= var * static_cast<double>(n_valid);
     hist.push_back(loss);
@@ -111,8 +182,18 @@ std::vector<double> train(Net& net, const MatrixX<S>& u, const MatrixX<S>& y, Sh
       if (stop.update(val)) best = net.params();
       if (stop.should_stop()) break;
     }
-    net.zero_grad();
-    net.backward(ws, dy);
+    if (K == 1) {
+      net.zero_grad();
+      net.backward(*slices[0].ws, slices[0].dy);
+    } else {
+      pool.run(K, [&](Index k, int) {
+        auto& sl = slices[static_cast<std::size_t>(k)];
+        sl.grad.setZero();
+        net.layer().backward(net.params(), *sl.ws, sl.dy, no_input_grad<S>(), 0, sl.grad);
+      });
+      net.grads() = slices[0].grad;
+      for (std::size_t k = 1; k < slices.size(); ++k) net.grads() += slices[k].grad;
+    }
     clip_grad_norm(net.grads(), 10.0);
     adam.step(net.params(), net.grads(), it < iters * 4 / 5 ? lr : lr * 0.2, &mask);
     if (iters >= 10 && (it + 1) % (iters / 10) == 0)
@@ -234,8 +315,7 @@ Result run_emps_dynonet(const MatrixX<S>& u_d, const MatrixX<S>& y_d, const Matr
   const MatrixX<T> u = u_d.cast<T>(), y = y_d.cast<T>(), ut = ut_d.cast<T>(), yt = yt_d.cast<T>();
   Network net(Sequential(Lti<T>(1, 10, 2, 2, 1), Sequential(Linear<T>(10, 20), Tanh<T>(20), Linear<T>(20, 5)),
                          Lti<T>(5, 1, 2, 2), Lti<T>::integrator(1, ts)));
-  Rng rng(opt.seed);
-  net.init(rng);
+  init_network(net, opt.seed);
   const Shape s{u.cols(), 1}, st{ut.cols(), 1};
   auto ws = net.make_workspace(s);
   auto wst = net.make_workspace(st);
@@ -303,8 +383,7 @@ Result run_bouc_wen_dynonet(const MatrixX<S>& u_raw, const MatrixX<S>& y_raw, co
   const MatrixX<S> u = u_raw / kScaleU, y = y_raw / kScaleY, ut = ut_raw / kScaleU, yt = yt_raw / kScaleY;
   using Branch1 = Sequential<Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>, Lti<S>, Sequential<Linear<S>, Tanh<S>, Linear<S>>>;
   Network net(Sum(Branch1(g(1, 8, 3, 3, 1), f_nn(8, 10, 4), g(4, 4, 3, 3), f_nn(4, 10, 1)), g(1, 1, 2, 2, 1)));
-  Rng rng(opt.seed);
-  net.init(rng);
+  init_network(net, opt.seed);
   const Shape s{u.cols(), 1}, st{ut.cols(), 1};
   auto ws = net.make_workspace(s);
   auto wst = net.make_workspace(st);
@@ -429,7 +508,13 @@ int main(int argc, char** argv) {
                     "lr 2e-3; use --iters 10000)",
         "batched"},
        {"float", "with --emps-model dynonet: train in float32, as dynoNet does (default: double)", "false"},
-       {"lti-init", "range of the uniform initialization of LTI coefficients", "0.01"}});
+       {"lti-init", "range of the uniform initialization of LTI coefficients", "0.01"},
+       {"shards", "data-parallel training of a batch of sequences (motiongen's Bouc-Wen protocol: 5): cut it into "
+                  "this many fixed slices, reduced in order (the result depends on it, not on --threads)", "1"},
+       {"threads", "threads for the slices of --shards", "1"},
+       {"init-params", "with --emps-model dynonet or --bw-model dynonet and one dataset: start from this parameter file "
+                       "(CSV, one column 'value', in the network's parameter order) instead of the seed's draws, e.g. "
+                       "dynoNet's own initial point from examples/nn/export_dynonet_init.py", ""}});
   g_lti_init = std::stod(opt.extra["lti-init"]);
   g_emps_model = opt.extra["emps-model"];
   g_bw_model = opt.extra["bw-model"];
@@ -440,6 +525,24 @@ int main(int argc, char** argv) {
   }
   const std::string which = "," + opt.extra["datasets"] + ",";
   auto wanted = [&](const char* name) { return which.find(std::string(",") + name + ",") != std::string::npos; };
+  g_init_params = opt.extra["init-params"];
+  g_shards = std::stoi(opt.extra["shards"]);
+  g_threads = std::stoi(opt.extra["threads"]);
+  if (g_shards < 1 || g_threads < 1) {
+    std::cerr << "sysid_benchmarks: --shards and --threads must be at least 1, got " << g_shards << " and " << g_threads
+              << "\n";
+    return 2;
+  }
+  if (!g_init_params.empty()) {
+    const bool emps = opt.extra["datasets"] == "emps" && g_emps_model == "dynonet";
+    const bool bw = opt.extra["datasets"] == "bouc_wen" && g_bw_model == "dynonet";
+    if (!emps && !bw) {
+      std::cerr << "sysid_benchmarks: --init-params needs one dynoNet protocol: --datasets emps --emps-model dynonet, "
+                   "or --datasets bouc_wen --bw-model dynonet (got --datasets "
+                << opt.extra["datasets"] << ")\n";
+      return 2;
+    }
+  }
   g_lr_override = opt.extra["lr"].empty() ? 0.0 : std::stod(opt.extra["lr"]);
   fs::path data = opt.extra["data"];
   if (data.empty()) {
@@ -478,6 +581,9 @@ int main(int argc, char** argv) {
   j["example"] = "sysid_benchmarks";
   j["mode"] = examples::to_string(opt.mode);
   j["seed"] = opt.seed;
+  if (!g_init_params.empty()) j["init_params"] = g_init_params;
+  j["shards"] = g_shards;
+  j["threads"] = g_threads;
   j["datasets"] = nlohmann::json::array();
   for (const auto& r : results) {
     std::printf("| %s | %lld | %ld | %.1f | %.1f (%.1f) | %.1f | %.3g %s | %s | %s |\n", r.name.c_str(),
