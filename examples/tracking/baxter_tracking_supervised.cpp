@@ -310,6 +310,49 @@ int main(int argc, char** argv) {
       if (terminal()) std::printf("\n");
     }
 
+    // ---- a square (thesis fig. 2.8c/d): a shape unlike the pick-and-place training data ---------
+    // A 30 cm square in the horizontal plane, the tool pointing down, the corners as waypoints (the
+    // arm stops at each; the edges are joint-space lines, so slightly curved in space), 1.0 rad/s,
+    // no payload; every method executes it from the same plant noise stream.
+    struct SquareResult {
+      double pos = 0, eef = 0, eef_max = 0;
+    };
+    std::map<std::string, SquareResult> square;
+    std::ofstream square_csv(opt.out / "square_trajectory.csv");
+    square_csv << "method,t,x_ref,y_ref,z_ref,x_obs,y_obs,z_obs\n";
+    try {
+      const Eigen::Vector3d c(0.6, 0.45, 0.0);
+      const double h = 0.15;
+      const std::vector<Eigen::Vector3d> corners = {c + Eigen::Vector3d(-h, -h, 0), c + Eigen::Vector3d(h, -h, 0),
+                                                    c + Eigen::Vector3d(h, h, 0), c + Eigen::Vector3d(-h, h, 0),
+                                                    c + Eigen::Vector3d(-h, -h, 0)};
+      const auto tr = generator.through(corners, 1.0, collision_free);
+      const auto& R = tr.reference;
+      for (const auto& method : kMethods) {
+        tracking::Command cmd{R.q(), R.qd()};
+        if (method != "Baseline")
+          cmd = std::find_if(correctors.begin(), correctors.end(), [&](const Corrector& x) { return x.name == method; })
+                    ->command(R);
+        Rng square_rng = rng.split(300);
+        tracking::execute(plant, square_rng, R.q(), cmd.q, cmd.qd, {}, ex, obs);
+        auto& r = square[method];
+        r.pos = 100 * tracking::joint_errors(R.q(), R.qd(), ex.q, ex.qd).joint_pos;
+        r.eef = 100 * tracking::eef_error(arm, data, tip, R.q(), ex.q);
+        for (Index t = 0; t < R.q().cols(); ++t) {
+          kinematics::forward_kinematics(arm, data, R.q().col(t));
+          const Eigen::Vector3d pr = kinematics::frame_pose(arm, data, tip).p;
+          kinematics::forward_kinematics(arm, data, ex.q.col(t));
+          const Eigen::Vector3d po = kinematics::frame_pose(arm, data, tip).p;
+          r.eef_max = std::max(r.eef_max, 100 * (po - pr).norm());
+          square_csv << method << ',' << R.times()(t) << ',' << pr.x() << ',' << pr.y() << ',' << pr.z() << ',' << po.x()
+                     << ',' << po.y() << ',' << po.z() << '\n';
+        }
+      }
+    } catch (const Error& e) {
+      std::printf("\nsquare trajectory (fig. 2.8c/d) skipped: %s\n", e.what());
+    }
+    square_csv.close();
+
     // ---- tables --------------------------------------------------------------------------------
     const auto& base = results["Baseline"][0.0];
     auto improvement = [](double m, double b) { return 100.0 * (1.0 - m / b); };
@@ -340,6 +383,12 @@ int main(int argc, char** argv) {
                     r.pos.ci95(), improvement(r.pos.mean(), bp.pos.mean()), t.first, r.vel.mean(), r.vel.ci95(),
                     improvement(r.vel.mean(), bp.vel.mean()), t.second);
       }
+    }
+    if (!square.empty()) {
+      std::printf("\nA 30 cm square, the corners as waypoints, 1.0 rad/s (fig. 2.8c/d; not like the training data):\n");
+      std::printf("%-10s %-22s %-18s %s\n", "method", "joint pos [1e-2 rad]", "EEF mean [cm]", "EEF max [cm]");
+      for (const auto& m : kMethods)
+        std::printf("%-10s %-22.2f %-18.2f %.2f\n", m.c_str(), square[m].pos, square[m].eef, square[m].eef_max);
     }
     std::printf("\nTraining time and inference per trajectory (thesis: FIN-DWH 0.085 s per 60-90-step trajectory):\n");
     std::printf("  FIN        %.1f s\n", fin_report.seconds);
@@ -376,6 +425,10 @@ int main(int argc, char** argv) {
       methods[m] = per;
     }
     summary["methods"] = methods;
+    Json square_json = Json::object();
+    for (const auto& [m, r] : square)
+      square_json[m] = {{"joint_pos_err", r.pos / 100}, {"eef_err_cm", r.eef}, {"eef_err_max_cm", r.eef_max}};
+    summary["square"] = square_json;
     Json training = Json::object();
     training["FIN"] = {{"seconds", fin_report.seconds}, {"epochs", fin_report.epochs}, {"best_validation", fin_report.best_validation}};
     for (const auto& c : correctors)
@@ -386,7 +439,7 @@ int main(int argc, char** argv) {
     per_traj.close();
     example.close();
     const bool figures = examples::run_plot_script("tracking/plot_baxter_tracking_supervised.py", opt.out);
-    std::printf("\nwrote %s (summary.json, trajectories.csv, losses.csv, example_trajectory.csv, dataset.mgtrack, "
+    std::printf("\nwrote %s (summary.json, trajectories.csv, losses.csv, example_trajectory.csv, square_trajectory.csv, dataset.mgtrack, "
                 "fin.mgnn, fin_f_dwh.mgnn%s) in %.0f s\n",
                 opt.out.string().c_str(), figures ? ", figures" : "", clock.seconds());
     return figures ? 0 : 1;

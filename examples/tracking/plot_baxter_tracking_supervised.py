@@ -1,7 +1,8 @@
 """Figures of baxter_tracking_supervised (thesis figs. 2.7 and 2.8, and the training curves).
 
-Reads example_trajectory.csv and losses.csv from the output folder given as the only argument and
-writes shoulder_yaw.png, eef_path.png and losses.png there. Simulated arm (sim/baxter.hpp).
+Reads example_trajectory.csv, square_trajectory.csv and losses.csv from the output folder given as
+the only argument and writes shoulder_yaw.png, eef_path.png (fig. 2.8a/b), square.png (fig. 2.8c/d)
+and losses.png there. Simulated arm (sim/baxter.hpp).
 """
 import csv
 import sys
@@ -13,7 +14,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-COLORS = {"Baseline": "#d62728", "FIN_f-DWH": "#1f77b4", "reference": "#333333"}
+COLORS = {"Baseline": "#d62728", "FIN_f-DWH": "#1f77b4", "MLP": "#2ca02c", "RNN": "#9467bd", "DWH": "#8c564b",
+          "FIN_u-DWH": "#ff7f0e", "reference": "#333333"}
 
 
 def read(path):
@@ -77,6 +79,40 @@ def main(out):
     fig.tight_layout()
     fig.savefig(out / "eef_path.png", dpi=120)
     plt.close(fig)
+
+    square_path = out / "square_trajectory.csv"
+    if square_path.exists() and square_path.stat().st_size > 0:
+        sq = defaultdict(list)
+        for r in read(square_path):
+            sq[r["method"]].append({k: float(v) for k, v in r.items() if k != "method"})
+        if sq:
+            fig, (xy, err) = plt.subplots(1, 2, figsize=(11, 4.5))
+            ref = next(iter(sq.values()))
+            xy.plot([r["x_ref"] for r in ref], [r["y_ref"] for r in ref], color=COLORS["reference"], ls="--",
+                    label="reference")
+            for m in ("Baseline", "MLP", "FIN_f-DWH"):
+                if m not in sq:
+                    continue
+                d = sq[m]
+                xy.plot([r["x_obs"] for r in d], [r["y_obs"] for r in d], color=COLORS[m], label=m)
+                e = [100 * ((r["x_ref"] - r["x_obs"]) ** 2 + (r["y_ref"] - r["y_obs"]) ** 2 +
+                            (r["z_ref"] - r["z_obs"]) ** 2) ** 0.5 for r in d]
+                err.plot([r["t"] for r in d], e, color=COLORS[m], label=m)
+            xy.set_aspect("equal", adjustable="datalim")
+            xy.set_xlabel("x [m]")
+            xy.set_ylabel("y [m]")
+            xy.set_title("(c) end-effector path, projected on XY")
+            xy.grid(alpha=0.3)
+            xy.legend(fontsize=8)
+            err.set_title("(d) end-effector position error")
+            err.set_xlabel("time [s]")
+            err.set_ylabel("error [cm]")
+            err.grid(alpha=0.3)
+            err.legend(fontsize=8)
+            fig.suptitle("A 30 cm square, unlike the training data - simulated Baxter (cf. thesis fig. 2.8c/d)")
+            fig.tight_layout()
+            fig.savefig(out / "square.png", dpi=120)
+            plt.close(fig)
 
     losses = defaultdict(lambda: ([], [], []))
     for r in read(out / "losses.csv"):

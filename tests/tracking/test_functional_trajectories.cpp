@@ -93,6 +93,53 @@ TEST(FunctionalTrajectories, ErrorsNameTheProblem) {
               HasSubstr("no valid trajectory in 3 draws"));
 }
 
+// The caller's own tool points (the square of thesis fig. 2.8c): the tool passes through every
+// corner (the arm stops there, so the nearest 50 ms sample is within a fraction of a millimetre).
+TEST(FunctionalTrajectories, ThroughGivenPointsVisitsEveryPointInOrderWithinTheLimits) {
+  FunctionalTrajectoryGenerator gen(baxter_left(), {});
+  const Eigen::Vector3d c(0.6, 0.45, 0.0);  // a 30 cm square the tool reaches pointing down
+  const std::vector<Eigen::Vector3d> square = {c + Eigen::Vector3d(-0.15, -0.15, 0), c + Eigen::Vector3d(0.15, -0.15, 0),
+                                               c + Eigen::Vector3d(0.15, 0.15, 0), c + Eigen::Vector3d(-0.15, 0.15, 0),
+                                               c + Eigen::Vector3d(-0.15, -0.15, 0)};
+  const auto tr = gen.through(square, 0.8, always);
+  const auto& R = tr.reference;
+  kinematics::Data<double> data(baxter_left());
+  const int tip = baxter_left().frame_index("left_gripper");
+  Index last = -1;
+  for (std::size_t k = 0; k < square.size(); ++k) {
+    double best = 1e9;
+    Index at = -1;
+    for (Index t = last + 1; t < R.q().cols(); ++t) {
+      kinematics::forward_kinematics(baxter_left(), data, R.q().col(t));
+      const double d = (kinematics::frame_pose(baxter_left(), data, tip).p - square[k]).norm();
+      if (d < best) best = d, at = t;
+    }
+    EXPECT_LT(best, 2e-3) << "corner " << k;
+    EXPECT_GT(at, last) << "corner " << k << " visited out of order";
+    last = at;
+  }
+  EXPECT_LE(R.qd().cwiseAbs().maxCoeff(), 0.8 + 1e-9);
+  EXPECT_LE(R.qdd().cwiseAbs().maxCoeff(), 1.0 + 1e-6);
+  EXPECT_EQ(gen.rejections().accepted + gen.rejections().total_rejected(), 0);  // not a draw
+  // The same points and seed give the same trajectory.
+  EXPECT_EQ(gen.through(square, 0.8, always).reference.q(), R.q());
+}
+
+TEST(FunctionalTrajectories, ThroughNamesWhatFails) {
+  FunctionalTrajectoryGenerator gen(baxter_left(), {});
+  const Eigen::Vector3d a(0.6, 0.3, 0.0), far(3.0, 0.0, 0.0);
+  EXPECT_THAT(test::error_message([&] { gen.through({a, far}, 1.0, always); }), HasSubstr("IK did not reach point 1"));
+  EXPECT_THAT(test::error_message([&] { gen.through({a}, 1.0, always); }), HasSubstr("at least 2 points"));
+  EXPECT_THAT(test::error_message([&] { gen.through({a, Eigen::Vector3d(NAN, 0, 0)}, 1.0, always); }),
+              HasSubstr("point 1 is not finite"));
+  EXPECT_THAT(test::error_message([&] { gen.through({a, a + Eigen::Vector3d(0, 0.2, 0)}, 2.0, always); }),
+              HasSubstr("exceeds the velocity limit"));
+  EXPECT_THAT(test::error_message([&] {
+                gen.through({a, a + Eigen::Vector3d(0, 0.2, 0)}, 1.0, [](const Eigen::VectorXd&) { return false; });
+              }),
+              HasSubstr("the caller's check rejects the configuration at sample 0"));
+}
+
 // A plant that lands exactly on each reference one period late (q) and reports qd as sent.
 class DelayPlant {
  public:

@@ -16,7 +16,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "motiongen/core/error.hpp"
@@ -88,13 +90,7 @@ class FunctionalTrajectoryGenerator {
   /// per-configuration check (e.g. self-collision), called on every sample.
   template <class Valid>
   FunctionalTrajectory sample(Rng& rng, double max_speed, Valid&& valid) {
-    check(max_speed > 0 && std::isfinite(max_speed), "FunctionalTrajectoryGenerator::sample: max_speed = ",
-          max_speed, " must be positive");
-    const Eigen::VectorXd vel = model_.velocity_limits(), acc = model_.acceleration_limits();
-    const Eigen::VectorXd lo = model_.lower_limits(), hi = model_.upper_limits();
-    for (Index i = 0; i < vel.size(); ++i)
-      check(max_speed <= vel(i), "FunctionalTrajectoryGenerator::sample: max_speed ", max_speed,
-            " exceeds the velocity limit of joint '", model_.joint_name(static_cast<int>(i)), "' (", vel(i), ")");
+    check_speed(max_speed, "sample");
     for (int draw = 0; draw < options_.max_draws; ++draw) {
       FunctionalTrajectory out;
       out.max_speed = max_speed;
@@ -110,58 +106,110 @@ class FunctionalTrajectoryGenerator {
         ++rejections_.too_close;
         continue;
       }
-      Eigen::MatrixXd path(model_.nq(), static_cast<Index>(out.points.size()));
-      Eigen::VectorXd seed = model_.neutral_configuration();
-      bool solved = true;
-      for (std::size_t k = 0; k < out.points.size() && solved; ++k) {
-        kinematics::IkTarget<double> target;
-        target.p = out.points[k];
+      const Built b = build(out, max_speed, valid, [&](std::size_t) {
         const double yaw = rng.uniform(-options_.max_yaw, options_.max_yaw);
-        // Tool z axis pointing down, x axis at `yaw` in the horizontal plane.
-        target.R << std::cos(yaw), std::sin(yaw), 0, std::sin(yaw), -std::cos(yaw), 0, 0, 0, -1;
-        ik_.seed = rng.next_u64();
-        kinematics::solve_ik(model_, data_, chain_, target, seed, ik_, ws_, result_);
-        solved = result_.converged;
-        if (solved) {
-          path.col(static_cast<Index>(k)) = result_.q;
-          seed = result_.q;
-        }
+        return std::pair{yaw, rng.next_u64()};
+      });
+      switch (b.outcome) {
+        case Outcome::kOk:
+          ++rejections_.accepted;
+          return out;
+        case Outcome::kIkFailed: ++rejections_.ik_failed; break;
+        case Outcome::kJointLimits: ++rejections_.joint_limits; break;
+        case Outcome::kVelocity: ++rejections_.velocity; break;
+        case Outcome::kAcceleration: ++rejections_.acceleration; break;
+        case Outcome::kConfiguration: ++rejections_.configuration; break;
       }
-      if (!solved) {
-        ++rejections_.ik_failed;
-        continue;
-      }
-      JointTrajectory timed =
-          time_parameterize(path, Eigen::VectorXd::Constant(model_.nq(), max_speed), acc, options_.dt);
-      out.reference = timed.resample(options_.dt, Interpolation::kCubic);
-      const auto& q = out.reference.q();
-      const auto& qd = out.reference.qd();
-      const auto& qdd = out.reference.qdd();
-      bool ok = true;
-      for (Index t = 0; t < q.cols() && ok; ++t) {
-        if (((q.col(t) - lo).array() < -1e-9).any() || ((q.col(t) - hi).array() > 1e-9).any()) {
-          ++rejections_.joint_limits;
-          ok = false;
-        } else if ((qd.col(t).cwiseAbs() - vel).maxCoeff() > 1e-9) {
-          ++rejections_.velocity;
-          ok = false;
-        } else if (qdd.cols() > 0 && (qdd.col(t).cwiseAbs() - acc).maxCoeff() > 1e-6) {
-          ++rejections_.acceleration;
-          ok = false;
-        } else if (!valid(Eigen::VectorXd(q.col(t)))) {
-          ++rejections_.configuration;
-          ok = false;
-        }
-      }
-      if (!ok) continue;
-      ++rejections_.accepted;
-      return out;
     }
     throw Error("FunctionalTrajectoryGenerator::sample: no valid trajectory in " + std::to_string(options_.max_draws) +
                 " draws (region unreachable, or the configuration check rejects everything)");
   }
 
+  /// A trajectory through the caller's tool points (start, waypoints, goal; e.g. the corners of
+  /// a square, thesis fig. 2.8c), the tool pointing down at `yaw` about the vertical, each point
+  /// solved by IK seeded from the previous solution (`ik_seed` seeds the restarts), timed to
+  /// max_speed like sample(). Not counted in rejections(); a point IK cannot reach, or a
+  /// trajectory that leaves the limits or fails `valid`, is an Error naming which and where.
+  template <class Valid>
+  FunctionalTrajectory through(const std::vector<Eigen::Vector3d>& points, double max_speed, Valid&& valid,
+                               double yaw = 0.0, std::uint64_t ik_seed = 1) {
+    check(points.size() >= 2, "FunctionalTrajectoryGenerator::through: need at least 2 points, got ", points.size());
+    for (std::size_t k = 0; k < points.size(); ++k)
+      check(points[k].allFinite(), "FunctionalTrajectoryGenerator::through: point ", k, " is not finite");
+    check(std::isfinite(yaw), "FunctionalTrajectoryGenerator::through: yaw is not finite");
+    check_speed(max_speed, "through");
+    FunctionalTrajectory out;
+    out.max_speed = max_speed;
+    out.points = points;
+    Rng seeds(ik_seed);
+    const Built b = build(out, max_speed, valid, [&](std::size_t) { return std::pair{yaw, seeds.next_u64()}; });
+    const auto where = [&] { return motiongen::detail::concat(" at sample ", b.sample, " (t = ", b.sample * options_.dt, " s)"); };
+    switch (b.outcome) {
+      case Outcome::kOk: return out;
+      case Outcome::kIkFailed:
+        fail("FunctionalTrajectoryGenerator::through: IK did not reach point ", b.point, " (", points[b.point].x(), ", ",
+             points[b.point].y(), ", ", points[b.point].z(), ") with the tool pointing down");
+      case Outcome::kJointLimits: fail("FunctionalTrajectoryGenerator::through: the trajectory leaves the joint limits", where());
+      case Outcome::kVelocity: fail("FunctionalTrajectoryGenerator::through: the trajectory exceeds a velocity limit", where());
+      case Outcome::kAcceleration:
+        fail("FunctionalTrajectoryGenerator::through: the trajectory exceeds an acceleration limit", where());
+      case Outcome::kConfiguration: fail("FunctionalTrajectoryGenerator::through: the caller's check rejects the configuration", where());
+    }
+    return out;
+  }
+
  private:
+  enum class Outcome { kOk, kIkFailed, kJointLimits, kVelocity, kAcceleration, kConfiguration };
+  struct Built {
+    Outcome outcome = Outcome::kOk;
+    std::size_t point = 0;  // the waypoint IK failed on
+    Index sample = 0;       // the sample a check failed on
+  };
+
+  void check_speed(double max_speed, const char* who) const {
+    check(max_speed > 0 && std::isfinite(max_speed), "FunctionalTrajectoryGenerator::", who, ": max_speed = ",
+          max_speed, " must be positive");
+    const Eigen::VectorXd vel = model_.velocity_limits();
+    for (Index i = 0; i < vel.size(); ++i)
+      check(max_speed <= vel(i), "FunctionalTrajectoryGenerator::", who, ": max_speed ", max_speed,
+            " exceeds the velocity limit of joint '", model_.joint_name(static_cast<int>(i)), "' (", vel(i), ")");
+  }
+
+  // IK through out.points (next(k) gives waypoint k's yaw and IK seed, called in order and not
+  // after a failure), the timed and sampled joint path into out.reference, and its checks.
+  template <class Valid, class Next>
+  Built build(FunctionalTrajectory& out, double max_speed, Valid& valid, Next&& next) {
+    const Eigen::VectorXd vel = model_.velocity_limits(), acc = model_.acceleration_limits();
+    const Eigen::VectorXd lo = model_.lower_limits(), hi = model_.upper_limits();
+    Eigen::MatrixXd path(model_.nq(), static_cast<Index>(out.points.size()));
+    Eigen::VectorXd seed = model_.neutral_configuration();
+    for (std::size_t k = 0; k < out.points.size(); ++k) {
+      kinematics::IkTarget<double> target;
+      target.p = out.points[k];
+      const auto [yaw, ik_seed] = next(k);
+      // Tool z axis pointing down, x axis at `yaw` in the horizontal plane.
+      target.R << std::cos(yaw), std::sin(yaw), 0, std::sin(yaw), -std::cos(yaw), 0, 0, 0, -1;
+      ik_.seed = ik_seed;
+      kinematics::solve_ik(model_, data_, chain_, target, seed, ik_, ws_, result_);
+      if (!result_.converged) return {Outcome::kIkFailed, k, 0};
+      path.col(static_cast<Index>(k)) = result_.q;
+      seed = result_.q;
+    }
+    JointTrajectory timed = time_parameterize(path, Eigen::VectorXd::Constant(model_.nq(), max_speed), acc, options_.dt);
+    out.reference = timed.resample(options_.dt, Interpolation::kCubic);
+    const auto& q = out.reference.q();
+    const auto& qd = out.reference.qd();
+    const auto& qdd = out.reference.qdd();
+    for (Index t = 0; t < q.cols(); ++t) {
+      if (((q.col(t) - lo).array() < -1e-9).any() || ((q.col(t) - hi).array() > 1e-9).any())
+        return {Outcome::kJointLimits, 0, t};
+      if ((qd.col(t).cwiseAbs() - vel).maxCoeff() > 1e-9) return {Outcome::kVelocity, 0, t};
+      if (qdd.cols() > 0 && (qdd.col(t).cwiseAbs() - acc).maxCoeff() > 1e-6) return {Outcome::kAcceleration, 0, t};
+      if (!valid(Eigen::VectorXd(q.col(t)))) return {Outcome::kConfiguration, 0, t};
+    }
+    return {};
+  }
+
   kinematics::Model<double> model_;
   FunctionalTrajectoryOptions options_;
   kinematics::Chain chain_;
