@@ -19,9 +19,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <optional>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -51,6 +51,7 @@ std::string g_emps_model = "paper";  // --emps-model
 std::string g_bw_model = "batched";  // --bw-model
 bool g_float = false;                // --float (dynoNet's EMPS protocol in float32, as dynoNet trains)
 std::string g_init_params;           // --init-params (dynoNet's protocols: start from these parameters)
+int g_shards = 1, g_threads = 1;     // --shards, --threads (data-parallel training of a batch)
 using S = double;  // EMPS's 24,841 steps through an integrator: double, as the issue asks
 
 MatrixX<S> row_of(const std::vector<double>& v, std::size_t n = 0) {
@@ -98,8 +99,6 @@ struct Result {
   std::string published, published_rmse;
   std::vector<double> loss_history;
 };
-
-int g_shards = 1, g_threads = 1;  // --shards, --threads (data-parallel training of a batch)
 
 /// Trains `net` on (u, y) with shape `s`, the loss excluding the first `skip` steps of each
 /// sequence and normalized by the target's variance; returns losses, one per iteration.
