@@ -23,12 +23,32 @@ def read(path):
         return list(csv.DictReader(f))
 
 
+def by_method(path):
+    """Rows of a per-method CSV as floats, grouped by the `method` column (in file order)."""
+    by = defaultdict(list)
+    for r in read(path):
+        by[r["method"]].append({k: float(v) for k, v in r.items() if k != "method"})
+    return by
+
+
+def plot_eef_error(ax, rows, method):
+    """The end-effector position error (cm) of one method's rows over time."""
+    e = [100 * ((r["x_ref"] - r["x_obs"]) ** 2 + (r["y_ref"] - r["y_obs"]) ** 2 + (r["z_ref"] - r["z_obs"]) ** 2) ** 0.5
+         for r in rows]
+    ax.plot([r["t"] for r in rows], e, color=COLORS[method], label=method)
+
+
+def finish_error_axis(ax, title):
+    ax.set_title(title)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("error [cm]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+
+
 def main(out):
     out = Path(out)
-    rows = read(out / "example_trajectory.csv")
-    by = defaultdict(list)
-    for r in rows:
-        by[r["method"]].append({k: float(v) for k, v in r.items() if k != "method"})
+    by = by_method(out / "example_trajectory.csv")
 
     fig, ax = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
     ref = by["Baseline"]
@@ -62,19 +82,13 @@ def main(out):
     for m in ("Baseline", "FIN_f-DWH"):
         d = by[m]
         a3.plot([r["x_obs"] for r in d], [r["y_obs"] for r in d], [r["z_obs"] for r in d], color=COLORS[m], label=m)
-        e = [100 * ((r["x_ref"] - r["x_obs"]) ** 2 + (r["y_ref"] - r["y_obs"]) ** 2 + (r["z_ref"] - r["z_obs"]) ** 2) ** 0.5
-             for r in d]
-        err.plot([r["t"] for r in d], e, color=COLORS[m], label=m)
+        plot_eef_error(err, d, m)
     a3.set_xlabel("x [m]")
     a3.set_ylabel("y [m]")
     a3.set_zlabel("z [m]")
     a3.set_title("(a) end-effector path")
     a3.legend(fontsize=8)
-    err.set_title("(b) end-effector position error")
-    err.set_xlabel("time [s]")
-    err.set_ylabel("error [cm]")
-    err.grid(alpha=0.3)
-    err.legend(fontsize=8)
+    finish_error_axis(err, "(b) end-effector position error")
     fig.suptitle("Simulated Baxter (cf. thesis fig. 2.8)")
     fig.tight_layout()
     fig.savefig(out / "eef_path.png", dpi=120)
@@ -82,9 +96,7 @@ def main(out):
 
     square_path = out / "square_trajectory.csv"
     if square_path.exists() and square_path.stat().st_size > 0:
-        sq = defaultdict(list)
-        for r in read(square_path):
-            sq[r["method"]].append({k: float(v) for k, v in r.items() if k != "method"})
+        sq = by_method(square_path)
         if sq:
             fig, (xy, err) = plt.subplots(1, 2, figsize=(11, 4.5))
             ref = next(iter(sq.values()))
@@ -95,20 +107,14 @@ def main(out):
                     continue
                 d = sq[m]
                 xy.plot([r["x_obs"] for r in d], [r["y_obs"] for r in d], color=COLORS[m], label=m)
-                e = [100 * ((r["x_ref"] - r["x_obs"]) ** 2 + (r["y_ref"] - r["y_obs"]) ** 2 +
-                            (r["z_ref"] - r["z_obs"]) ** 2) ** 0.5 for r in d]
-                err.plot([r["t"] for r in d], e, color=COLORS[m], label=m)
+                plot_eef_error(err, d, m)
             xy.set_aspect("equal", adjustable="datalim")
             xy.set_xlabel("x [m]")
             xy.set_ylabel("y [m]")
             xy.set_title("(c) end-effector path, projected on XY")
             xy.grid(alpha=0.3)
             xy.legend(fontsize=8)
-            err.set_title("(d) end-effector position error")
-            err.set_xlabel("time [s]")
-            err.set_ylabel("error [cm]")
-            err.grid(alpha=0.3)
-            err.legend(fontsize=8)
+            finish_error_axis(err, "(d) end-effector position error")
             fig.suptitle("A 30 cm square, unlike the training data - simulated Baxter (cf. thesis fig. 2.8c/d)")
             fig.tight_layout()
             fig.savefig(out / "square.png", dpi=120)
